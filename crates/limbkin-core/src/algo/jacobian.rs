@@ -1,0 +1,221 @@
+//! Jacobians of a frame and their time derivatives, in the three Pinocchio references.
+//!
+//! Column `i` of the WORLD Jacobian is the joint's motion subspace seen from the base:
+//! `J_i = oX_i S_i`, i.e. `[p_i × ω_i; ω_i]` with `ω_i = R_i a_i` for a revolute joint and
+//! `[R_i a_i; 0]` for a prismatic one. Moving the reference point to the frame origin `o_n`
+//! gives the lecture's geometric Jacobian (LOCAL_WORLD_ALIGNED):
+//! `J_i = [z_{i-1} × (o_n − o_{i-1}); z_{i-1}]` (revolute), `[z_{i-1}; 0]` (prismatic)
+//! (lecture notes, "The linear velocity Jacobian"; Siciliano et al. 2009, eq. 3.30).
+
+use crate::error::{check_vector, Error, Result};
+use crate::model::frame::FrameId;
+use crate::model::{Model, Reference};
+use crate::spatial::{motion::Motion, rotation::matrix_to_rpy, se3::SE3};
+use crate::workspace::Workspace;
+use crate::Real;
+use nalgebra::{Matrix6xX, Vector3};
+
+use super::kinematics::forward_kinematics_unchecked;
+
+/// `|cos(pitch)|` below this makes the roll-pitch-yaw rate map singular.
+const RPY_SINGULARITY: f64 = 1e-9;
+
+#[inline]
+fn set_column<T: Real>(j: &mut Matrix6xX<T>, i: usize, m: &Motion<T>) {
+    let mut c = j.column_mut(i);
+    c[0] = m.linear.x;
+    c[1] = m.linear.y;
+    c[2] = m.linear.z;
+    c[3] = m.angular.x;
+    c[4] = m.angular.y;
+    c[5] = m.angular.z;
+}
+
+#[inline]
+fn column<T: Real>(j: &Matrix6xX<T>, i: usize) -> Motion<T> {
+    let c = j.column(i);
+    Motion::new(Vector3::new(c[0], c[1], c[2]), Vector3::new(c[3], c[4], c[5]))
+}
+
+/// WORLD columns of joints `1..=upto` from `ws.o_m_i` (after forward kinematics).
+#[inline]
+fn world_columns<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, upto: usize) {
+    for (i, joint) in model.joints()[..upto].iter().enumerate() {
+        let s = ws.o_m_i[i + 1].act_motion(&joint.motion_subspace());
+        set_column(&mut ws.world_jacobian, i, &s);
+    }
+}
+
+/// Expresses a WORLD twist `m` (rigidly attached to frame `o_m_f`) in `reference`.
+#[inline]
+fn express<T: Real>(o_m_f: &SE3<T>, m: &Motion<T>, reference: Reference) -> Motion<T> {
+    match reference {
+        Reference::World => *m,
+        Reference::LocalWorldAligned => {
+            Motion::new(m.linear - o_m_f.translation.cross(&m.angular), m.angular)
+        }
+        Reference::Local => o_m_f.act_inv_motion(m),
+    }
+}
+
+/// Fills `ws.world_jacobian` with the WORLD Jacobian columns `oX_i S_i` of every joint
+/// (Pinocchio's `computeJointJacobians`).
+#[doc(alias = "computeJointJacobians")]
+pub fn joint_jacobians<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, q: &[T]) -> Result<()> {
+    check_vector("q", q, model.dof())?;
+    forward_kinematics_unchecked(model, ws, q);
+    world_columns(model, ws, model.dof());
+    Ok(())
+}
+
+/// The 6 × dof Jacobian of `frame` in `reference`, rows `[vx vy vz ωx ωy ωz]`; columns
+/// of joints that do not move the frame are zero. Writes `ws.jacobian` and returns it.
+///
+/// # Example: the lecture's planar 2R arm, `l1 = l2 = 1`, at `q = (0, 0)`
+/// ```
+/// use limbkin_core::{DhConvention, DhJoint, Model, Workspace, Reference, algo::jacobian::frame_jacobian};
+/// let rows = [DhJoint::revolute(1.0, 0.0, 0.0, 0.0), DhJoint::revolute(1.0, 0.0, 0.0, 0.0)];
+/// let model: Model<f64> = Model::from_dh(&rows, DhConvention::Standard, None, None).unwrap();
+/// let mut ws = Workspace::new(&model);
+/// let j = frame_jacobian(&model, &mut ws, &[0.0, 0.0], model.tip(), Reference::LocalWorldAligned).unwrap();
+/// // columns (-l1 s1 - l2 s12, l1 c1 + l2 c12, 1) and (-l2 s12, l2 c12, 1)
+/// assert_eq!((j[(1, 0)], j[(1, 1)], j[(5, 0)], j[(5, 1)]), (2.0, 1.0, 1.0, 1.0));
+/// ```
+#[doc(alias = "getFrameJacobian")]
+pub fn frame_jacobian<'w, T: Real>(
+    model: &Model<T>,
+    ws: &'w mut Workspace<T>,
+    q: &[T],
+    frame: FrameId,
+    reference: Reference,
+) -> Result<&'w Matrix6xX<T>> {
+    let parent = model.frame(frame)?.parent;
+    check_vector("q", q, model.dof())?;
+    forward_kinematics_unchecked(model, ws, q);
+    world_columns(model, ws, parent);
+    let o_m_f = ws.frame_placement(model, frame);
+    ws.o_m_f[frame.0] = o_m_f;
+    for i in 0..parent {
+        let m = express(&o_m_f, &column(&ws.world_jacobian, i), reference);
+        set_column(&mut ws.jacobian, i, &m);
+    }
+    ws.jacobian.columns_mut(parent, model.dof() - parent).fill(T::zero());
+    Ok(&ws.jacobian)
+}
+
+/// The time derivative `J̇(q, q̇)` of [`frame_jacobian`] in the same `reference`.
+/// Writes `ws.jacobian_dot` (and `ws.jacobian`, `ws.ov`) and returns `J̇`.
+///
+/// WORLD: `J̇_i = ov_i × J_i` with `ov_i = Σ_{k≤i} J_k q̇_k` (Pinocchio's
+/// `computeJointJacobiansTimeVariation`). LOCAL_WORLD_ALIGNED: `J = X(−o_n) J_world`, so
+/// `J̇_lin = J̇w_lin − ȯ_n × Jw_ang − o_n × J̇w_ang`. LOCAL: `J = fXo J_world`, so
+/// `J̇_i = fXo ((ov_i − ov_f) × J_i)`.
+///
+/// # Example
+/// ```
+/// use limbkin_core::{DhConvention, DhJoint, Model, Workspace, Reference};
+/// use limbkin_core::algo::jacobian::frame_jacobian_time_variation;
+/// let model: Model<f64> = Model::from_dh(&[DhJoint::revolute(1.0, 0.0, 0.0, 0.0)],
+///     DhConvention::Standard, None, None).unwrap();
+/// let mut ws = Workspace::new(&model);
+/// // d/dt (-sin q, cos q) = -(cos q, sin q) q̇
+/// let jd = frame_jacobian_time_variation(&model, &mut ws, &[0.0], &[2.0], model.tip(),
+///     Reference::LocalWorldAligned).unwrap();
+/// assert!((jd[(0, 0)] + 2.0).abs() < 1e-15 && jd[(1, 0)].abs() < 1e-15);
+/// ```
+#[doc(alias = "getFrameJacobianTimeVariation")]
+pub fn frame_jacobian_time_variation<'w, T: Real>(
+    model: &Model<T>,
+    ws: &'w mut Workspace<T>,
+    q: &[T],
+    qd: &[T],
+    frame: FrameId,
+    reference: Reference,
+) -> Result<&'w Matrix6xX<T>> {
+    let parent = model.frame(frame)?.parent;
+    check_vector("q", q, model.dof())?;
+    check_vector("qd", qd, model.dof())?;
+    forward_kinematics_unchecked(model, ws, q);
+    world_columns(model, ws, parent);
+    let mut ov = Motion::zero();
+    for i in 0..parent {
+        let j = column(&ws.world_jacobian, i);
+        ov += j.scale(qd[i]);
+        ws.ov[i + 1] = ov;
+        set_column(&mut ws.world_jacobian_dot, i, &ov.cross_motion(&j));
+    }
+    let o_m_f = ws.frame_placement(model, frame);
+    ws.o_m_f[frame.0] = o_m_f;
+    let ov_f = ws.ov[parent];
+    let p_f = o_m_f.translation;
+    let p_f_dot = ov_f.linear + ov_f.angular.cross(&p_f);
+    for i in 0..parent {
+        let j = column(&ws.world_jacobian, i);
+        let jd = column(&ws.world_jacobian_dot, i);
+        let (jm, jdm) = match reference {
+            Reference::World => (j, jd),
+            Reference::LocalWorldAligned => (
+                express(&o_m_f, &j, reference),
+                Motion::new(
+                    jd.linear - p_f_dot.cross(&j.angular) - p_f.cross(&jd.angular),
+                    jd.angular,
+                ),
+            ),
+            Reference::Local => (
+                o_m_f.act_inv_motion(&j),
+                o_m_f.act_inv_motion(&(ws.ov[i + 1] - ov_f).cross_motion(&j)),
+            ),
+        };
+        set_column(&mut ws.jacobian, i, &jm);
+        set_column(&mut ws.jacobian_dot, i, &jdm);
+    }
+    let rest = model.dof() - parent;
+    ws.jacobian.columns_mut(parent, rest).fill(T::zero());
+    ws.jacobian_dot.columns_mut(parent, rest).fill(T::zero());
+    Ok(&ws.jacobian_dot)
+}
+
+/// The analytic Jacobian of `frame`: rows `[ẋ ẏ ż ṙoll ṗitch ẏaw]` per joint rate, the
+/// position rows from LOCAL_WORLD_ALIGNED and the angle rows `E(rpy)⁻¹ J_ω` with
+/// `R = Rz(yaw) Ry(pitch) Rx(roll)`. Errors with [`Error::Singular`] where
+/// `cos(pitch) = 0` (the representation, not the arm, is singular there).
+pub fn analytic_jacobian<'w, T: Real>(
+    model: &Model<T>,
+    ws: &'w mut Workspace<T>,
+    q: &[T],
+    frame: FrameId,
+) -> Result<&'w Matrix6xX<T>> {
+    frame_jacobian(model, ws, q, frame, Reference::LocalWorldAligned)?;
+    let (_, pitch, yaw) = matrix_to_rpy(&ws.o_m_f[frame.0].rotation);
+    let (sp, cp) = pitch.sin_cos();
+    if cp.abs() < nalgebra::convert(RPY_SINGULARITY) {
+        return Err(Error::Singular("roll-pitch-yaw rates at pitch = ±90°"));
+    }
+    let (sy, cy) = yaw.sin_cos();
+    for mut c in ws.jacobian.column_iter_mut() {
+        let (wx, wy, wz) = (c[3], c[4], c[5]);
+        let roll_rate = (cy * wx + sy * wy) / cp;
+        c[3] = roll_rate;
+        c[4] = cy * wy - sy * wx;
+        c[5] = wz + sp * roll_rate;
+    }
+    Ok(&ws.jacobian)
+}
+
+/// The twist of `frame` in `reference`: `J(q) q̇`.
+pub fn frame_velocity<T: Real>(
+    model: &Model<T>,
+    ws: &mut Workspace<T>,
+    q: &[T],
+    qd: &[T],
+    frame: FrameId,
+    reference: Reference,
+) -> Result<Motion<T>> {
+    check_vector("qd", qd, model.dof())?;
+    let j = frame_jacobian(model, ws, q, frame, reference)?;
+    let mut m = Motion::zero();
+    for (i, qdi) in qd.iter().enumerate() {
+        m += column(j, i).scale(*qdi);
+    }
+    Ok(m)
+}

@@ -1,0 +1,82 @@
+//! Forward kinematics: `T_0^N = T_0^1 T_1^2 … T_{N-1}^N` (lecture notes, "Forward kinematic analysis").
+
+use crate::error::{check_vector, Result};
+use crate::model::frame::FrameId;
+use crate::model::Model;
+use crate::spatial::se3::SE3;
+use crate::workspace::Workspace;
+use crate::Real;
+
+/// Fills `ws.li_m_i` and `ws.o_m_i`: `li_m_i = placement_i · X_J(q_i)`,
+/// `o_m_i = o_m_{i-1} · li_m_i`. Errors on a wrong length or non-finite `q`.
+///
+/// # Example
+/// ```
+/// use limbkin_core::{DhConvention, DhJoint, Model, Workspace, algo::kinematics::forward_kinematics};
+/// let model: Model<f64> = Model::from_dh(&[DhJoint::revolute(1.0, 0.0, 0.0, 0.0)],
+///     DhConvention::Standard, None, None).unwrap();
+/// let mut ws = Workspace::new(&model);
+/// forward_kinematics(&model, &mut ws, &[core::f64::consts::FRAC_PI_2]).unwrap();
+/// assert!((ws.tip_placement(&model).translation.y - 1.0).abs() < 1e-15);
+/// assert!(forward_kinematics(&model, &mut ws, &[f64::NAN]).is_err());
+/// ```
+#[doc(alias = "forwardKinematics")]
+pub fn forward_kinematics<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, q: &[T]) -> Result<()> {
+    check_vector("q", q, model.dof())?;
+    forward_kinematics_unchecked(model, ws, q);
+    Ok(())
+}
+
+/// [`forward_kinematics`] without the input checks (the caller has checked `q`).
+#[inline]
+pub(crate) fn forward_kinematics_unchecked<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, q: &[T]) {
+    for (i, joint) in model.joints().iter().enumerate() {
+        let li_m_i = joint.joint_placement(q[i]);
+        ws.o_m_i[i + 1] = ws.o_m_i[i].compose(&li_m_i);
+        ws.li_m_i[i + 1] = li_m_i;
+    }
+}
+
+/// Fills `ws.o_m_f` for every frame from the last forward kinematics.
+#[doc(alias = "updateFramePlacements")]
+pub fn update_frame_placements<T: Real>(model: &Model<T>, ws: &mut Workspace<T>) {
+    for (f, frame) in model.frames().iter().enumerate() {
+        ws.o_m_f[f] = ws.o_m_i[frame.parent].compose(&frame.placement);
+    }
+}
+
+/// Forward kinematics, then the pose of one frame in the base frame.
+///
+/// # Example
+/// ```
+/// use limbkin_core::{DhConvention, DhJoint, Model, Workspace, algo::kinematics::frame_placement};
+/// let model: Model<f64> = Model::from_dh(&[DhJoint::revolute(1.0, 0.0, 0.0, 0.0)],
+///     DhConvention::Standard, None, None).unwrap();
+/// let mut ws = Workspace::new(&model);
+/// let tip = frame_placement(&model, &mut ws, &[0.0], model.tip()).unwrap();
+/// assert_eq!(tip.translation.x, 1.0);
+/// ```
+#[doc(alias = "updateFramePlacement")]
+pub fn frame_placement<T: Real>(
+    model: &Model<T>,
+    ws: &mut Workspace<T>,
+    q: &[T],
+    frame: FrameId,
+) -> Result<SE3<T>> {
+    model.frame(frame)?;
+    forward_kinematics(model, ws, q)?;
+    let pose = ws.frame_placement(model, frame);
+    ws.o_m_f[frame.0] = pose;
+    Ok(pose)
+}
+
+/// Forward kinematics and every frame's pose (`ws.o_m_i`, `ws.o_m_f`).
+pub fn forward_kinematics_all_frames<T: Real>(
+    model: &Model<T>,
+    ws: &mut Workspace<T>,
+    q: &[T],
+) -> Result<()> {
+    forward_kinematics(model, ws, q)?;
+    update_frame_placements(model, ws);
+    Ok(())
+}

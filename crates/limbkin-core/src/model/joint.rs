@@ -1,0 +1,153 @@
+//! Joints of a serial chain: the kinds, their placement and their motion.
+
+use crate::model::limits::JointLimits;
+use crate::spatial::{inertia::Inertia, motion::Motion, rotation::rodrigues, se3::SE3};
+use crate::Real;
+use alloc::string::String;
+use nalgebra::{Matrix3, Vector3};
+
+/// What a movable joint does. Fixed joints never reach the model: their transforms
+/// are folded into the next joint's placement and their links become frames.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum JointKind {
+    /// Rotation by `q` (rad) about the unit axis. A "continuous" joint is a revolute
+    /// joint with infinite position limits; it takes one angle.
+    Revolute,
+    /// Translation by `q` (m) along the unit axis.
+    Prismatic,
+}
+
+/// The axis, sorted once at build time so that `calc` takes a fast path for the
+/// (very common) coordinate axes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum AxisKind {
+    X,
+    Y,
+    Z,
+    General,
+}
+
+/// A movable joint: `li_m_i(q) = placement · X_J(q)` with `X_J` a rotation about or a
+/// translation along `axis`, both expressed in the joint's own frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint<T: Real> {
+    /// Joint name (unique in the model).
+    pub name: String,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Unit axis in the joint frame.
+    pub axis: Vector3<T>,
+    /// `li_m_i` at `q = 0`: the joint frame in the previous joint's frame (for the first
+    /// joint, in the base frame).
+    #[doc(alias = "jointPlacement")]
+    pub placement: SE3<T>,
+    /// Position, velocity and effort limits.
+    pub limits: JointLimits<T>,
+    /// Inertia of everything this joint moves rigidly (its link, links fixed to it and
+    /// frozen sub-trees), in the joint frame.
+    pub inertia: Inertia<T>,
+    /// Viscous damping coefficient (N·m·s/rad or N·s/m), from URDF `<dynamics damping>`.
+    pub damping: T,
+    /// Coulomb friction (N·m or N), from URDF `<dynamics friction>`.
+    pub friction: T,
+    pub(crate) axis_kind: AxisKind,
+    /// `±1`: the sign of the coordinate axis for the fast paths.
+    pub(crate) axis_sign: T,
+}
+
+impl<T: Real> Joint<T> {
+    /// A joint whose axis is normalized here (the caller checks it is non-zero).
+    pub(crate) fn new(
+        name: String,
+        kind: JointKind,
+        axis: Vector3<T>,
+        placement: SE3<T>,
+        limits: JointLimits<T>,
+    ) -> Self {
+        let axis = axis.normalize();
+        let (axis_kind, axis_sign) = classify_axis(&axis);
+        Self {
+            name,
+            kind,
+            axis,
+            placement,
+            limits,
+            inertia: Inertia::zero(),
+            damping: T::zero(),
+            friction: T::zero(),
+            axis_kind,
+            axis_sign,
+        }
+    }
+
+    /// The motion subspace `S` in the joint frame: `[0; a]` (revolute) or `[a; 0]` (prismatic).
+    #[doc(alias = "S")]
+    #[inline]
+    pub fn motion_subspace(&self) -> Motion<T> {
+        match self.kind {
+            JointKind::Revolute => Motion::new(Vector3::zeros(), self.axis),
+            JointKind::Prismatic => Motion::new(self.axis, Vector3::zeros()),
+        }
+    }
+
+    /// `li_m_i(q) = placement · X_J(q)`, with one `sin_cos` for a revolute joint.
+    ///
+    /// # Example
+    /// ```
+    /// use limbkin_core::{ChainBuilder, JointKind, SE3};
+    /// use nalgebra::Vector3;
+    /// let model = ChainBuilder::<f64>::new()
+    ///     .joint("j1", JointKind::Revolute, SE3::identity(), Vector3::z())
+    ///     .build().unwrap();
+    /// let m = model.joints()[0].joint_placement(core::f64::consts::FRAC_PI_2);
+    /// assert!((m.rotation[(1, 0)] - 1.0).abs() < 1e-15); // x axis turned onto y
+    /// ```
+    #[inline]
+    pub fn joint_placement(&self, q: T) -> SE3<T> {
+        let p = &self.placement;
+        match self.kind {
+            JointKind::Revolute => {
+                let (s, c) = q.sin_cos();
+                let s = s * self.axis_sign;
+                let r = &p.rotation;
+                let rotation = match self.axis_kind {
+                    // R · Rx(q): columns (r0, c r1 + s r2, -s r1 + c r2)
+                    AxisKind::X => {
+                        let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
+                        Matrix3::from_columns(&[c0.into(), c1 * c + c2 * s, c2 * c - c1 * s])
+                    }
+                    // R · Ry(q): columns (c r0 - s r2, r1, s r0 + c r2)
+                    AxisKind::Y => {
+                        let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
+                        Matrix3::from_columns(&[c0 * c - c2 * s, c1.into(), c0 * s + c2 * c])
+                    }
+                    // R · Rz(q): columns (c r0 + s r1, -s r0 + c r1, r2)
+                    AxisKind::Z => {
+                        let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
+                        Matrix3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, c2.into()])
+                    }
+                    AxisKind::General => r * rodrigues(&self.axis, s, c),
+                };
+                SE3 { rotation, translation: p.translation }
+            }
+            JointKind::Prismatic => SE3 {
+                rotation: p.rotation,
+                translation: p.translation + p.rotation * (self.axis * q),
+            },
+        }
+    }
+}
+
+fn classify_axis<T: Real>(a: &Vector3<T>) -> (AxisKind, T) {
+    let (z, o) = (T::zero(), T::one());
+    let sign = |v: T| if v > z { o } else { -o };
+    if a.y == z && a.z == z && a.x.abs() == o {
+        (AxisKind::X, sign(a.x))
+    } else if a.x == z && a.z == z && a.y.abs() == o {
+        (AxisKind::Y, sign(a.y))
+    } else if a.x == z && a.y == z && a.z.abs() == o {
+        (AxisKind::Z, sign(a.z))
+    } else {
+        (AxisKind::General, o)
+    }
+}

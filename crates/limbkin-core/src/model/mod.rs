@@ -1,0 +1,216 @@
+//! The immutable description of a serial chain.
+
+pub mod builder;
+pub mod diagnostics;
+pub mod frame;
+pub mod joint;
+pub mod limits;
+mod names;
+
+use crate::error::{Error, Result};
+use crate::Real;
+use alloc::string::String;
+use alloc::vec::Vec;
+use diagnostics::Diagnostic;
+use frame::{Frame, FrameId};
+use joint::Joint;
+use nalgebra::Vector3;
+
+use crate::spatial::se3::SE3;
+
+/// The frame a Jacobian (or a twist) is expressed in, as in Pinocchio's `ReferenceFrame`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Reference {
+    /// `LOCAL`: the velocity of the frame's origin and its angular velocity, in the frame's own axes.
+    Local,
+    /// `WORLD`: the spatial twist of the body at the base origin, in base axes
+    /// (linear part: velocity of the body point currently at the base origin).
+    World,
+    /// `LOCAL_WORLD_ALIGNED`: the velocity of the frame's origin and its angular velocity,
+    /// in base axes — the lecture's `J`.
+    LocalWorldAligned,
+}
+
+/// A serial chain base → tip: movable joints `1..=dof`, the inertia each carries, named
+/// frames, the tool, gravity, and the diagnostics raised while building it.
+///
+/// Built by [`ChainBuilder`](crate::ChainBuilder), [`Model::from_dh`] or
+/// `Model::from_urdf_str` (feature `urdf`); immutable afterwards except for the tool
+/// transform and gravity, which do not change any buffer size.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model<T: Real> {
+    pub(crate) name: String,
+    pub(crate) base_name: String,
+    pub(crate) joints: Vec<Joint<T>>,
+    pub(crate) frames: Vec<Frame<T>>,
+    pub(crate) tip_link: FrameId,
+    pub(crate) tool_frame: FrameId,
+    pub(crate) tool: SE3<T>,
+    pub(crate) gravity: Vector3<T>,
+    pub(crate) diagnostics: Vec<Diagnostic>,
+}
+
+impl<T: Real> Model<T> {
+    /// Number of movable joints (= length of `q`).
+    #[inline]
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Model name (URDF robot name, or given by the builder).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Name of the base link (the frame everything is expressed in).
+    pub fn base_name(&self) -> &str {
+        &self.base_name
+    }
+
+    /// The movable joints, base → tip.
+    pub fn joints(&self) -> &[Joint<T>] {
+        &self.joints
+    }
+
+    /// All named frames.
+    pub fn frames(&self) -> &[Frame<T>] {
+        &self.frames
+    }
+
+    /// One frame.
+    pub fn frame(&self, id: FrameId) -> Result<&Frame<T>> {
+        self.frames.get(id.0).ok_or(Error::InvalidFrameId(id.0))
+    }
+
+    /// The frame named `name`; the error lists close matches.
+    ///
+    /// # Example
+    /// ```
+    /// use limbkin_core::{DhConvention, DhJoint, Model, Error};
+    /// let m: Model<f64> = Model::from_dh(&[DhJoint::revolute(1.0, 0.0, 0.0, 0.0)],
+    ///     DhConvention::Standard, None, None).unwrap();
+    /// assert!(m.frame_id("link1").is_ok());
+    /// match m.frame_id("lnk1") {
+    ///     Err(Error::UnknownFrame { close, .. }) => assert_eq!(close[0], "link1"),
+    ///     _ => unreachable!(),
+    /// }
+    /// ```
+    pub fn frame_id(&self, name: &str) -> Result<FrameId> {
+        match self.frames.iter().position(|f| f.name == name) {
+            Some(i) => Ok(FrameId(i)),
+            None => Err(Error::UnknownFrame {
+                name: name.into(),
+                close: names::close_matches(name, self.frames.iter().map(|f| f.name.as_str())),
+            }),
+        }
+    }
+
+    /// Index (0-based in `q`) of the joint named `name`.
+    pub fn joint_index(&self, name: &str) -> Result<usize> {
+        self.joints.iter().position(|j| j.name == name).ok_or_else(|| Error::UnknownFrame {
+            name: name.into(),
+            close: names::close_matches(name, self.joints.iter().map(|j| j.name.as_str())),
+        })
+    }
+
+    /// The end-effector frame: the tip link composed with the tool transform.
+    #[inline]
+    pub fn tip(&self) -> FrameId {
+        self.tool_frame
+    }
+
+    /// The tip link's own frame (without the tool transform).
+    pub fn tip_link(&self) -> FrameId {
+        self.tip_link
+    }
+
+    /// The tool transform (tip link → tool frame).
+    pub fn tool(&self) -> &SE3<T> {
+        &self.tool
+    }
+
+    /// Sets the tool transform; the tool frame becomes `tip link · tool`.
+    pub fn set_tool(&mut self, tool: SE3<T>) -> Result<()> {
+        builder::check_rigid("tool", &tool)?;
+        let tip = &self.frames[self.tip_link.0];
+        let placement = tip.placement.compose(&tool);
+        self.frames[self.tool_frame.0].placement = placement;
+        self.tool = tool;
+        Ok(())
+    }
+
+    /// Gravity in the base frame (default `(0, 0, -9.81)` m/s²).
+    pub fn gravity(&self) -> &Vector3<T> {
+        &self.gravity
+    }
+
+    /// Sets gravity (base frame, m/s²).
+    pub fn set_gravity(&mut self, gravity: Vector3<T>) -> Result<()> {
+        if let Some(index) = gravity.iter().position(|x| !x.is_finite()) {
+            return Err(Error::NonFinite { argument: "gravity", index });
+        }
+        self.gravity = gravity;
+        Ok(())
+    }
+
+    /// Warnings raised while building the model (doubtful inertias, …).
+    pub fn diagnostics(&self) -> &[Diagnostic] {
+        &self.diagnostics
+    }
+
+    /// Total mass carried by the movable joints.
+    pub fn total_mass(&self) -> T {
+        self.joints.iter().fold(T::zero(), |m, j| m + j.inertia.mass)
+    }
+
+    /// The same model in another scalar type (for example `f32` for a microcontroller).
+    pub fn cast<U: Real>(&self) -> Model<U> {
+        use crate::cast_scalar as c;
+        let cast_limits = |l: &limits::JointLimits<T>| limits::JointLimits {
+            lower: c(l.lower),
+            upper: c(l.upper),
+            velocity: c(l.velocity),
+            effort: c(l.effort),
+        };
+        Model {
+            name: self.name.clone(),
+            base_name: self.base_name.clone(),
+            joints: self
+                .joints
+                .iter()
+                .map(|j| {
+                    let mut out = Joint::new(
+                        j.name.clone(),
+                        j.kind,
+                        j.axis.map(c),
+                        j.placement.cast(),
+                        cast_limits(&j.limits),
+                    );
+                    out.inertia = crate::Inertia {
+                        mass: c(j.inertia.mass),
+                        com: j.inertia.com.map(c),
+                        rotational: j.inertia.rotational.map(c),
+                    };
+                    out.damping = c(j.damping);
+                    out.friction = c(j.friction);
+                    out
+                })
+                .collect(),
+            frames: self
+                .frames
+                .iter()
+                .map(|f| Frame {
+                    name: f.name.clone(),
+                    parent: f.parent,
+                    placement: f.placement.cast(),
+                    kind: f.kind,
+                })
+                .collect(),
+            tip_link: self.tip_link,
+            tool_frame: self.tool_frame,
+            tool: self.tool.cast(),
+            gravity: self.gravity.map(c),
+            diagnostics: self.diagnostics.clone(),
+        }
+    }
+}

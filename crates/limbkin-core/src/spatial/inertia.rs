@@ -1,0 +1,129 @@
+//! Spatial inertia of a rigid body: mass, centre of mass and rotational inertia.
+
+use crate::spatial::{force::Force, motion::Motion, rotation::skew, se3::SE3};
+use crate::Real;
+use nalgebra::{Matrix3, Matrix6, Vector3};
+
+/// The spatial inertia of a rigid body, stored as Pinocchio stores it:
+/// mass `m`, centre of mass `c` (in the frame the inertia is expressed in) and the
+/// rotational inertia `I_c` about the centre of mass (in that frame's axes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertia<T: Real> {
+    /// Mass `m` (kg).
+    pub mass: T,
+    /// Centre of mass `c` (m).
+    pub com: Vector3<T>,
+    /// Rotational inertia about the centre of mass `I_c` (kg·m²), symmetric.
+    pub rotational: Matrix3<T>,
+}
+
+impl<T: Real> Default for Inertia<T> {
+    fn default() -> Self {
+        Self::zero()
+    }
+}
+
+impl<T: Real> Inertia<T> {
+    /// The inertia of nothing.
+    pub fn zero() -> Self {
+        Self { mass: T::zero(), com: Vector3::zeros(), rotational: Matrix3::zeros() }
+    }
+
+    /// From mass, centre of mass and rotational inertia about the centre of mass.
+    pub fn new(mass: T, com: Vector3<T>, rotational: Matrix3<T>) -> Self {
+        Self { mass, com, rotational }
+    }
+
+    /// A point mass `m` at `com`.
+    pub fn point_mass(mass: T, com: Vector3<T>) -> Self {
+        Self { mass, com, rotational: Matrix3::zeros() }
+    }
+
+    /// Momentum `h = I·m`: `f = m (v - c × ω)`, `n = I_c ω + c × f`
+    /// (Featherstone 2008, eq. 2.63, in `[linear; angular]` order).
+    ///
+    /// # Example
+    /// ```
+    /// use limbkin_core::{Inertia, Motion};
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let body = Inertia::new(2.0, Vector3::new(1.0, 0.0, 0.0), Matrix3::zeros());
+    /// // spinning about z at the origin moves the centre of mass along +y
+    /// let h = body.mul_motion(&Motion::new(Vector3::zeros(), Vector3::z()));
+    /// assert_eq!(h.linear, Vector3::new(0.0, 2.0, 0.0));
+    /// ```
+    #[inline]
+    pub fn mul_motion(&self, m: &Motion<T>) -> Force<T> {
+        let linear = (m.linear - self.com.cross(&m.angular)) * self.mass;
+        Force { linear, angular: self.rotational * m.angular + self.com.cross(&linear) }
+    }
+
+    /// The inertia expressed in frame `a` when `self` is expressed in `b` and `a_m_b = aMb`:
+    /// `c_a = R c + p`, `I_a = R I_c Rᵀ`.
+    #[inline]
+    pub fn transformed(&self, a_m_b: &SE3<T>) -> Self {
+        let r = &a_m_b.rotation;
+        Self {
+            mass: self.mass,
+            com: a_m_b.transform_point(&self.com),
+            rotational: r * self.rotational * r.transpose(),
+        }
+    }
+
+    /// The inertia expressed in `b` when `self` is expressed in `a` (inverse of
+    /// [`transformed`](Self::transformed)).
+    #[inline]
+    pub fn transformed_inv(&self, a_m_b: &SE3<T>) -> Self {
+        let r = &a_m_b.rotation;
+        Self {
+            mass: self.mass,
+            com: a_m_b.inverse_transform_point(&self.com),
+            rotational: r.transpose() * self.rotational * r,
+        }
+    }
+
+    /// Rotational inertia about the frame origin: `I_c + m [c]×ᵀ [c]×` (parallel axes).
+    pub fn rotational_at_origin(&self) -> Matrix3<T> {
+        let s = skew(&self.com);
+        self.rotational - s * s * self.mass
+    }
+
+    /// The 6×6 matrix `[[m E, -m [c]×], [m [c]×, I_c - m [c]×[c]×]]`.
+    pub fn matrix(&self) -> Matrix6<T> {
+        let s = skew(&self.com);
+        let mut out = Matrix6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * self.mass));
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s * self.mass));
+        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&(s * self.mass));
+        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.rotational_at_origin());
+        out
+    }
+
+    /// Kinetic energy `½ mᵀ I m` of the body moving with twist `m`.
+    pub fn kinetic_energy(&self, m: &Motion<T>) -> T {
+        m.dot(&self.mul_motion(m)) * nalgebra::convert::<f64, T>(0.5)
+    }
+}
+
+impl<T: Real> core::ops::Add for Inertia<T> {
+    type Output = Self;
+    /// The inertia of two bodies rigidly joined, both expressed in the same frame:
+    /// `m = m₁ + m₂`, `c = (m₁c₁ + m₂c₂)/m`, `I_c = Σ I_i + m_i [d_i]×ᵀ[d_i]×`, `d_i = c_i - c`.
+    fn add(self, o: Self) -> Self {
+        let mass = self.mass + o.mass;
+        if mass == T::zero() {
+            return Self { mass, com: Vector3::zeros(), rotational: self.rotational + o.rotational };
+        }
+        let com = (self.com * self.mass + o.com * o.mass) / mass;
+        let s1 = skew(&(self.com - com));
+        let s2 = skew(&(o.com - com));
+        let rotational =
+            self.rotational + o.rotational - s1 * s1 * self.mass - s2 * s2 * o.mass;
+        Self { mass, com, rotational }
+    }
+}
+
+impl<T: Real> core::ops::AddAssign for Inertia<T> {
+    fn add_assign(&mut self, o: Self) {
+        *self = *self + o;
+    }
+}

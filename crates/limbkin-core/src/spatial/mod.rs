@@ -1,0 +1,9 @@
+//! Spatial algebra: rigid transforms, twists, wrenches, spatial inertias and rotations.
+//!
+//! Every 6-vector is ordered `[linear; angular]` (Pinocchio's order, not Featherstone's).
+
+pub mod force;
+pub mod inertia;
+pub mod motion;
+pub mod rotation;
+pub mod se3;
