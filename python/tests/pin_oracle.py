@@ -131,7 +131,8 @@ class PinChain(NamedTuple):
     @property
     def link_names(self) -> list[str]:
         """Link (BODY) frames on the chain, base -> tip."""
-        path = chain_frames(self.model, self.frame_name(self.base_fid), self.frame_name(self.tip_fid))
+        base, tip = self.frame_name(self.base_fid), self.frame_name(self.tip_fid)
+        path = chain_frames(self.model, base, tip)
         return [self.frame_name(f) for f in path if self.model.frames[f].type == pin.FrameType.BODY]
 
     @property
@@ -198,7 +199,8 @@ def build_full_model(entry: RobotEntry) -> pin.Model:
 def chain_joint_ids(model: pin.Model, entry: RobotEntry) -> list[int]:
     """Movable joints of ``model`` on the chain base -> tip, base -> tip order."""
     path = chain_frames(model, entry.base, entry.tip)
-    return [int(model.frames[f].parentJoint) for f in path if model.frames[f].type == pin.FrameType.JOINT]
+    frames = [model.frames[f] for f in path]
+    return [int(f.parentJoint) for f in frames if f.type == pin.FrameType.JOINT]
 
 
 _JOINT_SUFFIX = "@joint"
@@ -237,9 +239,8 @@ def pinocchio_chain(entry: RobotEntry) -> PinChain:
     assert [model.names[j] for j in joint_ids] == names
     assert all(model.joints[j].nv == 1 for j in joint_ids), "chain joints must be 1-dof"
     assert model.nv == len(joint_ids)
-    return PinChain(
-        model, model.createData(), frame_id(model, entry.tip), frame_id(model, entry.base), joint_ids
-    )
+    tip, base = frame_id(model, entry.tip), frame_id(model, entry.base)
+    return PinChain(model, model.createData(), tip, base, joint_ids)
 
 
 def random_q(chain: PinChain, n: int, seed: int) -> tuple[Array, Array, Array]:

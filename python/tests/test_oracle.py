@@ -7,6 +7,7 @@ the unreduced model and finite differences.
 
 from __future__ import annotations
 
+import itertools
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -26,12 +27,20 @@ def entry(request: pytest.FixtureRequest) -> RobotEntry:
     return e
 
 
+def _link(joint: ET.Element, tag: str) -> str:
+    """``link`` attribute of a URDF joint's <parent> or <child> element."""
+    elem = joint.find(tag)
+    assert elem is not None
+    return str(elem.get("link"))
+
+
 def urdf_tree(entry: RobotEntry) -> tuple[str, dict[str, ET.Element]]:
     """(root link, {child link: URDF <joint>}), read from the XML directly."""
     robot = ET.parse(entry.urdf).getroot()
     joints = robot.findall("joint")  # direct children only (not <transmission>'s)
-    by_child = {j.find("child").get("link"): j for j in joints}  # type: ignore[union-attr]
-    (root,) = [str(link.get("name")) for link in robot.findall("link") if link.get("name") not in by_child]
+    by_child = {_link(j, "child"): j for j in joints}
+    links = [str(link.get("name")) for link in robot.findall("link")]
+    (root,) = [name for name in links if name not in by_child]
     return root, by_child
 
 
@@ -42,11 +51,11 @@ def urdf_path(by_child: dict[str, ET.Element], base: str, link: str) -> list[ET.
         if link not in by_child:
             return None
         path.append(by_child[link])
-        link = str(path[-1].find("parent").get("link"))  # type: ignore[union-attr]
+        link = _link(path[-1], "parent")
     return path[::-1]
 
 
-def sample_q_qd(chain: po.PinChain, entry: RobotEntry, n: int) -> tuple[np.ndarray, np.ndarray]:
+def sample_q_qd(chain: po.PinChain, entry: RobotEntry, n: int) -> tuple[po.Array, po.Array]:
     Q, _, _ = po.random_q(chain, n, po.seed_for(entry, "oracle-q"))
     QD = np.random.default_rng(po.seed_for(entry, "oracle-qd")).uniform(-2, 2, Q.shape)
     return Q, QD
@@ -75,7 +84,7 @@ def test_oracle_chain_matches_urdf(entry: RobotEntry) -> None:
     assert all(j.find("mimic") is None for j in movable), "mimic joints are not compared"
 
     assert chain.joint_names == [j.get("name") for j in movable]
-    assert chain.link_names == [entry.base] + [j.find("child").get("link") for j in joints]  # type: ignore[union-attr]
+    assert chain.link_names == [entry.base] + [_link(j, "child") for j in joints]
     assert chain.continuous.tolist() == [j.get("type") == "continuous" for j in movable]
     for j, jid in zip(movable, chain.joint_ids):
         is_prismatic = chain.model.joints[jid].shortname().startswith("JointModelP")
@@ -93,12 +102,9 @@ def test_oracle_chain_matches_urdf(entry: RobotEntry) -> None:
     assert ("prismatic" in entry.covers) == ("prismatic" in types)
     assert ("continuous" in entry.covers) == ("continuous" in types)
     # a limb of a tree: movable joints off the chain that do not hang below the tip
-    others = [
-        j for j in by_child.values()
-        if j.get("type") != "fixed" and j not in joints
-        and urdf_path(by_child, entry.tip, str(j.find("child").get("link"))) is None  # type: ignore[union-attr]
-    ]
-    assert ("subtree" in entry.covers) == bool(others)
+    off_chain = [j for j in by_child.values() if j.get("type") != "fixed" and j not in joints]
+    branches = [j for j in off_chain if urdf_path(by_child, entry.tip, _link(j, "child")) is None]
+    assert ("subtree" in entry.covers) == bool(branches)
     assert ("offroot" in entry.covers) == (entry.base != root)
     assert "leg" not in entry.covers or "subtree" in entry.covers
 
@@ -135,7 +141,9 @@ def test_oracle_reduced_matches_full(entry: RobotEntry) -> None:
             for ref in REFS:
                 j_full = po.jacobian_in_base(full, fdata, base, fid, ref)
                 dj_full = po.jacobian_dot_in_base(full, fdata, base, fid, ref)
-                np.testing.assert_allclose(chain.jacobian(q, ref, link), j_full[:, cols], rtol=0, atol=TOL)
+                np.testing.assert_allclose(
+                    chain.jacobian(q, ref, link), j_full[:, cols], rtol=0, atol=TOL
+                )
                 np.testing.assert_allclose(
                     chain.jacobian_dot(q, qd, ref, link), dj_full[:, cols], rtol=0, atol=TOL
                 )
@@ -170,7 +178,7 @@ def test_oracle_is_not_degenerate(entry: RobotEntry) -> None:
         # each column holds a unit joint axis (angular for revolute, linear for prismatic)
         assert np.linalg.norm(J[ref], axis=1).min() >= 1 - 1e-12
         assert np.abs(dJ[ref]).max() > 1e-2
-    for a, b in [("local", "world"), ("local", "local_world_aligned"), ("world", "local_world_aligned")]:
+    for a, b in itertools.combinations(REFS, 2):
         assert np.abs(J[a] - J[b]).max() > 1e-2, (a, b)
         assert np.abs(dJ[a] - dJ[b]).max() > 1e-2, (a, b)
     poses = np.stack([chain.fk(q) for q in Q])

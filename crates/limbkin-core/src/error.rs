@@ -61,7 +61,11 @@ pub enum Error {
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::DimensionMismatch { argument, expected, got } => {
+            Error::DimensionMismatch {
+                argument,
+                expected,
+                got,
+            } => {
                 write!(f, "{argument}: expected length {expected}, got {got}")
             }
             Error::NonFinite { argument, index } => {
@@ -76,11 +80,23 @@ impl fmt::Display for Error {
             }
             Error::InvalidFrameId(id) => write!(f, "frame id {id} is out of range"),
             Error::InvalidModel(msg) => write!(f, "invalid model: {msg}"),
-            Error::Urdf { message, element: Some(e) } => write!(f, "URDF error at {e}: {message}"),
-            Error::Urdf { message, element: None } => write!(f, "URDF error: {message}"),
+            Error::Urdf {
+                message,
+                element: Some(e),
+            } => write!(f, "URDF error at {e}: {message}"),
+            Error::Urdf {
+                message,
+                element: None,
+            } => write!(f, "URDF error: {message}"),
             Error::Singular(what) => write!(f, "singular: {what}"),
-            Error::NotConverged { iterations, residual } => {
-                write!(f, "did not converge in {iterations} iterations (residual {residual:e})")
+            Error::NotConverged {
+                iterations,
+                residual,
+            } => {
+                write!(
+                    f,
+                    "did not converge in {iterations} iterations (residual {residual:e})"
+                )
             }
         }
     }
@@ -96,7 +112,11 @@ pub(crate) fn check_vector<T: crate::Real>(
     expected: usize,
 ) -> Result<()> {
     if x.len() != expected {
-        return Err(Error::DimensionMismatch { argument, expected, got: x.len() });
+        return Err(Error::DimensionMismatch {
+            argument,
+            expected,
+            got: x.len(),
+        });
     }
     match x.iter().position(|v| !v.is_finite()) {
         Some(index) => Err(Error::NonFinite { argument, index }),

@@ -34,7 +34,10 @@ fn set_column<T: Real>(j: &mut Matrix6xX<T>, i: usize, m: &Motion<T>) {
 #[inline]
 fn column<T: Real>(j: &Matrix6xX<T>, i: usize) -> Motion<T> {
     let c = j.column(i);
-    Motion::new(Vector3::new(c[0], c[1], c[2]), Vector3::new(c[3], c[4], c[5]))
+    Motion::new(
+        Vector3::new(c[0], c[1], c[2]),
+        Vector3::new(c[3], c[4], c[5]),
+    )
 }
 
 /// WORLD columns of joints `1..=upto` from `ws.o_m_i` (after forward kinematics).
@@ -99,7 +102,9 @@ pub fn frame_jacobian<'w, T: Real>(
         let m = express(&o_m_f, &column(&ws.world_jacobian, i), reference);
         set_column(&mut ws.jacobian, i, &m);
     }
-    ws.jacobian.columns_mut(parent, model.dof() - parent).fill(T::zero());
+    ws.jacobian
+        .columns_mut(parent, model.dof() - parent)
+        .fill(T::zero());
     Ok(&ws.jacobian)
 }
 

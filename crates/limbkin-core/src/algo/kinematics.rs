@@ -29,7 +29,11 @@ pub fn forward_kinematics<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, q: &
 
 /// [`forward_kinematics`] without the input checks (the caller has checked `q`).
 #[inline]
-pub(crate) fn forward_kinematics_unchecked<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, q: &[T]) {
+pub(crate) fn forward_kinematics_unchecked<T: Real>(
+    model: &Model<T>,
+    ws: &mut Workspace<T>,
+    q: &[T],
+) {
     for (i, joint) in model.joints().iter().enumerate() {
         let li_m_i = joint.joint_placement(q[i]);
         ws.o_m_i[i + 1] = ws.o_m_i[i].compose(&li_m_i);

@@ -98,13 +98,21 @@ impl<T: Real> ChainBuilder<T> {
 
     /// Appends a movable joint whose frame sits at `placement` in the previous joint's
     /// frame (the base frame for the first joint), moving about/along `axis` (normalized here).
-    pub fn joint(mut self, name: &str, kind: JointKind, placement: SE3<T>, axis: Vector3<T>) -> Self {
+    pub fn joint(
+        mut self,
+        name: &str,
+        kind: JointKind,
+        placement: SE3<T>,
+        axis: Vector3<T>,
+    ) -> Self {
         if axis.iter().all(|a| a.is_finite()) && axis.norm() == T::zero() {
-            self.misuse.push(format!("joint {name:?}: the axis is zero"));
+            self.misuse
+                .push(format!("joint {name:?}: the axis is zero"));
             return self;
         }
         let limits = JointLimits::unbounded();
-        self.joints.push(Joint::new(name.into(), kind, axis, placement, limits));
+        self.joints
+            .push(Joint::new(name.into(), kind, axis, placement, limits));
         self
     }
 
@@ -124,7 +132,9 @@ impl<T: Real> ChainBuilder<T> {
                 j.damping = damping;
                 j.friction = friction;
             }
-            None => self.misuse.push("dynamics() called before any joint".into()),
+            None => self
+                .misuse
+                .push("dynamics() called before any joint".into()),
         }
         self
     }
@@ -151,8 +161,19 @@ impl<T: Real> ChainBuilder<T> {
     }
 
     /// Adds a named frame on joint `parent` (`0` = base).
-    pub fn frame_on(mut self, name: &str, parent: usize, placement: SE3<T>, kind: FrameKind) -> Self {
-        self.frames.push(Frame { name: name.into(), parent, placement, kind });
+    pub fn frame_on(
+        mut self,
+        name: &str,
+        parent: usize,
+        placement: SE3<T>,
+        kind: FrameKind,
+    ) -> Self {
+        self.frames.push(Frame {
+            name: name.into(),
+            parent,
+            placement,
+            kind,
+        });
         self
     }
 
@@ -198,11 +219,17 @@ impl<T: Real> ChainBuilder<T> {
         let dof = self.joints.len();
         for (i, j) in self.joints.iter().enumerate() {
             if self.joints[..i].iter().any(|o| o.name == j.name) {
-                return Err(Error::InvalidModel(format!("duplicate joint name {:?}", j.name)));
+                return Err(Error::InvalidModel(format!(
+                    "duplicate joint name {:?}",
+                    j.name
+                )));
             }
             check_rigid(&format!("joint {:?} placement", j.name), &j.placement)?;
             if !j.axis.iter().all(|a| a.is_finite()) {
-                return Err(Error::InvalidModel(format!("joint {:?}: non-finite axis", j.name)));
+                return Err(Error::InvalidModel(format!(
+                    "joint {:?}: non-finite axis",
+                    j.name
+                )));
             }
             check_limits(&j.name, &j.limits)?;
             for (what, v) in [("damping", j.damping), ("friction", j.friction)] {
@@ -235,7 +262,10 @@ impl<T: Real> ChainBuilder<T> {
         }
         for (i, f) in frames.iter().enumerate() {
             if frames[..i].iter().any(|o| o.name == f.name) {
-                return Err(Error::InvalidModel(format!("duplicate frame name {:?}", f.name)));
+                return Err(Error::InvalidModel(format!(
+                    "duplicate frame name {:?}",
+                    f.name
+                )));
             }
             if f.parent > dof {
                 return Err(Error::InvalidModel(format!(
@@ -248,7 +278,11 @@ impl<T: Real> ChainBuilder<T> {
         let tip_link = match &self.tip {
             Some(name) => match frames.iter().position(|f| &f.name == name) {
                 Some(i) => FrameId(i),
-                None => return Err(Error::InvalidModel(format!("tip frame {name:?} does not exist"))),
+                None => {
+                    return Err(Error::InvalidModel(format!(
+                        "tip frame {name:?} does not exist"
+                    )))
+                }
             },
             None => FrameId(frames.iter().rposition(|f| f.parent == dof).unwrap_or(0)),
         };
@@ -273,7 +307,9 @@ impl<T: Real> ChainBuilder<T> {
         for (parent, link, inertia) in &self.bodies {
             check_inertia(link, inertia, &mut diagnostics)?;
             if *parent > dof {
-                return Err(Error::InvalidModel(format!("body {link:?}: joint {parent} does not exist")));
+                return Err(Error::InvalidModel(format!(
+                    "body {link:?}: joint {parent} does not exist"
+                )));
             }
             if *parent > 0 {
                 let sym = (inertia.rotational + inertia.rotational.transpose())
@@ -288,7 +324,10 @@ impl<T: Real> ChainBuilder<T> {
             }
         }
         if let Some(index) = self.gravity.iter().position(|x| !x.is_finite()) {
-            return Err(Error::NonFinite { argument: "gravity", index });
+            return Err(Error::NonFinite {
+                argument: "gravity",
+                index,
+            });
         }
         Ok(Model {
             name: self.name,
@@ -312,7 +351,9 @@ pub(crate) fn check_rigid<T: Real>(what: &str, m: &SE3<T>) -> Result<()> {
     let tol: T = nalgebra::convert(RIGID_TOLERANCE);
     let err = (m.rotation.transpose() * m.rotation - Matrix3::identity()).amax();
     if err > tol || m.rotation.determinant() <= T::zero() {
-        return Err(Error::InvalidModel(format!("{what}: the rotation is not a proper rotation matrix")));
+        return Err(Error::InvalidModel(format!(
+            "{what}: the rotation is not a proper rotation matrix"
+        )));
     }
     Ok(())
 }
@@ -342,7 +383,9 @@ fn check_inertia<T: Real>(link: &str, i: &Inertia<T>, out: &mut Vec<Diagnostic>)
         && i.com.iter().all(|x| x.is_finite())
         && i.rotational.iter().all(|x| x.is_finite());
     if !finite {
-        return Err(Error::InvalidModel(format!("link {link:?}: non-finite inertial data")));
+        return Err(Error::InvalidModel(format!(
+            "link {link:?}: non-finite inertial data"
+        )));
     }
     if i.mass < T::zero() {
         return Err(Error::InvalidModel(format!("link {link:?}: negative mass")));
@@ -350,10 +393,16 @@ fn check_inertia<T: Real>(link: &str, i: &Inertia<T>, out: &mut Vec<Diagnostic>)
     let scale = i.rotational.amax();
     let tol = nalgebra::convert::<f64, T>(INERTIA_TOLERANCE) * scale;
     if (i.rotational - i.rotational.transpose()).amax() > tol {
-        return Err(Error::InvalidModel(format!("link {link:?}: rotational inertia is not symmetric")));
+        return Err(Error::InvalidModel(format!(
+            "link {link:?}: rotational inertia is not symmetric"
+        )));
     }
     let mut warn = |kind, message: String| {
-        out.push(Diagnostic { kind, link: link.into(), message });
+        out.push(Diagnostic {
+            kind,
+            link: link.into(),
+            message,
+        });
     };
     if scale == T::zero() {
         if i.mass > T::zero() {

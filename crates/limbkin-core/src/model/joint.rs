@@ -128,7 +128,10 @@ impl<T: Real> Joint<T> {
                     }
                     AxisKind::General => r * rodrigues(&self.axis, s, c),
                 };
-                SE3 { rotation, translation: p.translation }
+                SE3 {
+                    rotation,
+                    translation: p.translation,
+                }
             }
             JointKind::Prismatic => SE3 {
                 rotation: p.rotation,

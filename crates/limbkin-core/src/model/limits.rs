@@ -26,12 +26,21 @@ impl<T: Real> JointLimits<T> {
     /// ```
     pub fn unbounded() -> Self {
         let inf = infinity::<T>();
-        Self { lower: -inf, upper: inf, velocity: inf, effort: inf }
+        Self {
+            lower: -inf,
+            upper: inf,
+            velocity: inf,
+            effort: inf,
+        }
     }
 
     /// Position limits only.
     pub fn position(lower: T, upper: T) -> Self {
-        Self { lower, upper, ..Self::unbounded() }
+        Self {
+            lower,
+            upper,
+            ..Self::unbounded()
+        }
     }
 
     /// True when both position limits are finite.

@@ -107,10 +107,13 @@ impl<T: Real> Model<T> {
 
     /// Index (0-based in `q`) of the joint named `name`.
     pub fn joint_index(&self, name: &str) -> Result<usize> {
-        self.joints.iter().position(|j| j.name == name).ok_or_else(|| Error::UnknownFrame {
-            name: name.into(),
-            close: names::close_matches(name, self.joints.iter().map(|j| j.name.as_str())),
-        })
+        self.joints
+            .iter()
+            .position(|j| j.name == name)
+            .ok_or_else(|| Error::UnknownFrame {
+                name: name.into(),
+                close: names::close_matches(name, self.joints.iter().map(|j| j.name.as_str())),
+            })
     }
 
     /// The end-effector frame: the tip link composed with the tool transform.
@@ -147,7 +150,10 @@ impl<T: Real> Model<T> {
     /// Sets gravity (base frame, m/s²).
     pub fn set_gravity(&mut self, gravity: Vector3<T>) -> Result<()> {
         if let Some(index) = gravity.iter().position(|x| !x.is_finite()) {
-            return Err(Error::NonFinite { argument: "gravity", index });
+            return Err(Error::NonFinite {
+                argument: "gravity",
+                index,
+            });
         }
         self.gravity = gravity;
         Ok(())
@@ -160,7 +166,9 @@ impl<T: Real> Model<T> {
 
     /// Total mass carried by the movable joints.
     pub fn total_mass(&self) -> T {
-        self.joints.iter().fold(T::zero(), |m, j| m + j.inertia.mass)
+        self.joints
+            .iter()
+            .fold(T::zero(), |m, j| m + j.inertia.mass)
     }
 
     /// The same model in another scalar type (for example `f32` for a microcontroller).

@@ -71,7 +71,10 @@ impl<T: Real> DhJoint<T> {
 
     /// A prismatic row `(a, α, d offset, θ)`.
     pub fn prismatic(a: T, alpha: T, d: T, theta: T) -> Self {
-        Self { kind: JointKind::Prismatic, ..Self::revolute(a, alpha, d, theta) }
+        Self {
+            kind: JointKind::Prismatic,
+            ..Self::revolute(a, alpha, d, theta)
+        }
     }
 
     /// With limits.
@@ -131,10 +134,15 @@ impl<T: Real> Model<T> {
         // `trailing`: the previous DH frame in the previous joint's frame
         let mut trailing = base;
         for (i, row) in rows.iter().enumerate() {
-            let name = row.name.clone().unwrap_or_else(|| format!("joint{}", i + 1));
+            let name = row
+                .name
+                .clone()
+                .unwrap_or_else(|| format!("joint{}", i + 1));
             let (placement, link_in_joint) = match convention {
                 DhConvention::Standard => (
-                    trailing.compose(&SE3::from_rotation(rot_z(row.theta))).compose(&tz(row.d)),
+                    trailing
+                        .compose(&SE3::from_rotation(rot_z(row.theta)))
+                        .compose(&tz(row.d)),
                     tx(row.a).compose(&SE3::from_rotation(rot_x(row.alpha))),
                 ),
                 DhConvention::Modified => (
@@ -146,7 +154,9 @@ impl<T: Real> Model<T> {
                     SE3::identity(),
                 ),
             };
-            b = b.joint(&name, row.kind, placement, Vector3::z()).limits(row.limits);
+            b = b
+                .joint(&name, row.kind, placement, Vector3::z())
+                .limits(row.limits);
             let link = format!("link{}", i + 1);
             if let Some(inertia) = &row.inertia {
                 b = b.body(&link, inertia.transformed(&link_in_joint));
@@ -155,6 +165,8 @@ impl<T: Real> Model<T> {
             trailing = link_in_joint;
         }
         let n = rows.len();
-        b.tip(&format!("link{n}")).tool(tool.unwrap_or_default()).build()
+        b.tip(&format!("link{n}"))
+            .tool(tool.unwrap_or_default())
+            .build()
     }
 }

@@ -17,7 +17,7 @@ use crate::model::Model;
 use crate::spatial::{inertia::Inertia, rotation::rpy_to_matrix, se3::SE3};
 use std::collections::HashMap;
 use std::format;
-use std::string::{String, ToString};
+use std::string::String;
 use std::vec::Vec;
 
 use nalgebra::{Matrix3, Vector3};
@@ -34,7 +34,10 @@ pub struct UrdfOptions {
 }
 
 fn urdf_err(message: impl Into<String>, element: Option<String>) -> Error {
-    Error::Urdf { message: message.into(), element }
+    Error::Urdf {
+        message: message.into(),
+        element,
+    }
 }
 
 fn pose(p: &urdf_rs::Pose) -> SE3<f64> {
@@ -44,7 +47,10 @@ fn pose(p: &urdf_rs::Pose) -> SE3<f64> {
 
 impl Model<f64> {
     /// Reads a URDF file (see [`Model::from_urdf_str`]).
-    pub fn from_urdf_file(path: impl AsRef<std::path::Path>, options: &UrdfOptions) -> Result<Self> {
+    pub fn from_urdf_file(
+        path: impl AsRef<std::path::Path>,
+        options: &UrdfOptions,
+    ) -> Result<Self> {
         let path = path.as_ref();
         let xml = std::fs::read_to_string(path)
             .map_err(|e| urdf_err(format!("cannot read {}: {e}", path.display()), None))?;
@@ -70,7 +76,7 @@ impl Model<f64> {
         // urdf-rs is not panic-free on every malformed input; keep panics away from users
         let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(xml))
             .map_err(|_| urdf_err("the URDF parser failed on this document", None))?
-            .map_err(|e| urdf_err(e.to_string(), None))?;
+            .map_err(|e| urdf_err(format!("malformed URDF: {e}"), None))?;
         build(&parsed, options)
     }
 }
@@ -88,7 +94,10 @@ impl<'a> Tree<'a> {
         let mut link_index = HashMap::new();
         for (i, l) in robot.links.iter().enumerate() {
             if link_index.insert(l.name.as_str(), i).is_some() {
-                return Err(urdf_err("duplicate link name", Some(format!("link {:?}", l.name))));
+                return Err(urdf_err(
+                    "duplicate link name",
+                    Some(format!("link {:?}", l.name)),
+                ));
             }
         }
         if robot.links.is_empty() {
@@ -119,7 +128,12 @@ impl<'a> Tree<'a> {
             parent_joint[c] = Some(j);
             children[p].push(c);
         }
-        Ok(Self { robot, link_index, parent_joint, children })
+        Ok(Self {
+            robot,
+            link_index,
+            parent_joint,
+            children,
+        })
     }
 
     fn parent_link(&self, link: usize) -> Option<usize> {
@@ -130,7 +144,10 @@ impl<'a> Tree<'a> {
         self.link_index.get(name).copied().ok_or_else(|| {
             let names: Vec<&str> = self.robot.links.iter().map(|l| l.name.as_str()).collect();
             urdf_err(
-                format!("{role} link {name:?} does not exist (links: {})", names.join(", ")),
+                format!(
+                    "{role} link {name:?} does not exist (links: {})",
+                    names.join(", ")
+                ),
                 None,
             )
         })
@@ -166,21 +183,32 @@ impl<'a> Tree<'a> {
 
 fn link_inertia(link: &urdf_rs::Link) -> Inertia<f64> {
     let i = &link.inertial.inertia;
-    let rotational = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
+    let rotational = Matrix3::new(
+        i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+    );
     let origin = pose(&link.inertial.origin);
     let r = origin.rotation;
-    Inertia::new(link.inertial.mass.value, origin.translation, r * rotational * r.transpose())
+    Inertia::new(
+        link.inertial.mass.value,
+        origin.translation,
+        r * rotational * r.transpose(),
+    )
 }
 
 fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model<f64>> {
     let tree = Tree::new(robot)?;
-    let roots: Vec<usize> = (0..robot.links.len()).filter(|&l| tree.parent_joint[l].is_none()).collect();
+    let roots: Vec<usize> = (0..robot.links.len())
+        .filter(|&l| tree.parent_joint[l].is_none())
+        .collect();
     let root = match roots.as_slice() {
         [r] => *r,
         [] => return Err(urdf_err("no root link (the joints form a cycle)", None)),
         many => {
             let names: Vec<&str> = many.iter().map(|&l| robot.links[l].name.as_str()).collect();
-            return Err(urdf_err(format!("several root links: {}", names.join(", ")), None));
+            return Err(urdf_err(
+                format!("several root links: {}", names.join(", ")),
+                None,
+            ));
         }
     };
     let t0 = tree.rest_poses(root)?;
@@ -202,10 +230,17 @@ fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model<f64>> {
             match leaves.as_slice() {
                 [l] => *l,
                 _ => {
-                    let mut names: Vec<&str> = leaves.iter().map(|&l| robot.links[l].name.as_str()).collect();
+                    let mut names: Vec<&str> = leaves
+                        .iter()
+                        .map(|&l| robot.links[l].name.as_str())
+                        .collect();
                     names.sort_unstable();
                     return Err(urdf_err(
-                        format!("several leaf links below {:?}; choose a tip among: {}", robot.links[base].name, names.join(", ")),
+                        format!(
+                            "several leaf links below {:?}; choose a tip among: {}",
+                            robot.links[base].name,
+                            names.join(", ")
+                        ),
                         None,
                     ));
                 }
@@ -220,7 +255,10 @@ fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model<f64>> {
             Some(j) => path.push(j),
             None => {
                 return Err(urdf_err(
-                    format!("tip link {:?} is not below base link {:?}", robot.links[tip].name, robot.links[base].name),
+                    format!(
+                        "tip link {:?} is not below base link {:?}",
+                        robot.links[tip].name, robot.links[base].name
+                    ),
                     None,
                 ))
             }
@@ -230,7 +268,10 @@ fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model<f64>> {
     path.reverse();
     // chain joints: movable joints on the path; `chain_link[k]` is the link carried by joint k
     let mut chain_link = vec![base];
-    let mut b = ChainBuilder::new().name(&robot.name).base_name(&robot.links[base].name).strict(options.strict);
+    let mut b = ChainBuilder::new()
+        .name(&robot.name)
+        .base_name(&robot.links[base].name)
+        .strict(options.strict);
     for &j in &path {
         let joint = &robot.joints[j];
         let at = || Some(format!("joint {:?}", joint.name));
@@ -239,7 +280,10 @@ fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model<f64>> {
             urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => JointKind::Revolute,
             urdf_rs::JointType::Prismatic => JointKind::Prismatic,
             ref other => {
-                return Err(urdf_err(format!("joint type {other:?} is not supported on a serial chain"), at()))
+                return Err(urdf_err(
+                    format!("joint type {other:?} is not supported on a serial chain"),
+                    at(),
+                ))
             }
         };
         let axis = Vector3::from(joint.axis.xyz.0);
@@ -256,7 +300,12 @@ fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model<f64>> {
         };
         b = b
             .joint(&joint.name, kind, placement, axis)
-            .limits(JointLimits { lower, upper, velocity: lim.velocity, effort: lim.effort });
+            .limits(JointLimits {
+                lower,
+                upper,
+                velocity: lim.velocity,
+                effort: lim.effort,
+            });
         if let Some(d) = &joint.dynamics {
             b = b.dynamics(d.damping, d.friction);
         }
@@ -264,7 +313,11 @@ fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model<f64>> {
     }
     // every link: the chain joint carrying it (nearest chain link at or above it; 0 when
     // it is not below the first chain link), and its pose in that joint's frame
-    let chain_index: HashMap<usize, usize> = chain_link.iter().enumerate().map(|(k, &l)| (l, k)).collect();
+    let chain_index: HashMap<usize, usize> = chain_link
+        .iter()
+        .enumerate()
+        .map(|(k, &l)| (l, k))
+        .collect();
     for (li, link) in robot.links.iter().enumerate() {
         let mut up = Some(li);
         let mut carrier = 0;
@@ -279,7 +332,11 @@ fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model<f64>> {
         if link.name != robot.links[base].name {
             b = b.frame_on(&link.name, carrier, placement, FrameKind::Link);
         }
-        b = b.body_on(carrier, &link.name, link_inertia(link).transformed(&placement));
+        b = b.body_on(
+            carrier,
+            &link.name,
+            link_inertia(link).transformed(&placement),
+        );
     }
     b.tip(&robot.links[tip].name).build()
 }

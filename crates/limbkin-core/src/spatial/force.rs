@@ -23,7 +23,10 @@ impl<T: Real> Force<T> {
     /// The zero wrench.
     #[inline]
     pub fn zero() -> Self {
-        Self { linear: Vector3::zeros(), angular: Vector3::zeros() }
+        Self {
+            linear: Vector3::zeros(),
+            angular: Vector3::zeros(),
+        }
     }
 
     /// From force and moment.
@@ -56,7 +59,10 @@ impl<T: Real> Force<T> {
     /// From a 6-vector `[f; n]`.
     #[inline]
     pub fn from_vector(v: &Vector6<T>) -> Self {
-        Self { linear: Vector3::new(v[0], v[1], v[2]), angular: Vector3::new(v[3], v[4], v[5]) }
+        Self {
+            linear: Vector3::new(v[0], v[1], v[2]),
+            angular: Vector3::new(v[3], v[4], v[5]),
+        }
     }
 }
 
@@ -64,7 +70,10 @@ impl<T: Real> core::ops::Add for Force<T> {
     type Output = Self;
     #[inline]
     fn add(self, o: Self) -> Self {
-        Self { linear: self.linear + o.linear, angular: self.angular + o.angular }
+        Self {
+            linear: self.linear + o.linear,
+            angular: self.angular + o.angular,
+        }
     }
 }
 
@@ -72,7 +81,10 @@ impl<T: Real> core::ops::Sub for Force<T> {
     type Output = Self;
     #[inline]
     fn sub(self, o: Self) -> Self {
-        Self { linear: self.linear - o.linear, angular: self.angular - o.angular }
+        Self {
+            linear: self.linear - o.linear,
+            angular: self.angular - o.angular,
+        }
     }
 }
 
@@ -88,6 +100,9 @@ impl<T: Real> core::ops::Neg for Force<T> {
     type Output = Self;
     #[inline]
     fn neg(self) -> Self {
-        Self { linear: -self.linear, angular: -self.angular }
+        Self {
+            linear: -self.linear,
+            angular: -self.angular,
+        }
     }
 }

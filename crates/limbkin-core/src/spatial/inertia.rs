@@ -26,17 +26,29 @@ impl<T: Real> Default for Inertia<T> {
 impl<T: Real> Inertia<T> {
     /// The inertia of nothing.
     pub fn zero() -> Self {
-        Self { mass: T::zero(), com: Vector3::zeros(), rotational: Matrix3::zeros() }
+        Self {
+            mass: T::zero(),
+            com: Vector3::zeros(),
+            rotational: Matrix3::zeros(),
+        }
     }
 
     /// From mass, centre of mass and rotational inertia about the centre of mass.
     pub fn new(mass: T, com: Vector3<T>, rotational: Matrix3<T>) -> Self {
-        Self { mass, com, rotational }
+        Self {
+            mass,
+            com,
+            rotational,
+        }
     }
 
     /// A point mass `m` at `com`.
     pub fn point_mass(mass: T, com: Vector3<T>) -> Self {
-        Self { mass, com, rotational: Matrix3::zeros() }
+        Self {
+            mass,
+            com,
+            rotational: Matrix3::zeros(),
+        }
     }
 
     /// Momentum `h = I·m`: `f = m (v - c × ω)`, `n = I_c ω + c × f`
@@ -54,7 +66,10 @@ impl<T: Real> Inertia<T> {
     #[inline]
     pub fn mul_motion(&self, m: &Motion<T>) -> Force<T> {
         let linear = (m.linear - self.com.cross(&m.angular)) * self.mass;
-        Force { linear, angular: self.rotational * m.angular + self.com.cross(&linear) }
+        Force {
+            linear,
+            angular: self.rotational * m.angular + self.com.cross(&linear),
+        }
     }
 
     /// The inertia expressed in frame `a` when `self` is expressed in `b` and `a_m_b = aMb`:
@@ -91,10 +106,13 @@ impl<T: Real> Inertia<T> {
     pub fn matrix(&self) -> Matrix6<T> {
         let s = skew(&self.com);
         let mut out = Matrix6::zeros();
-        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * self.mass));
-        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s * self.mass));
+        out.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * self.mass));
+        out.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&(-s * self.mass));
         out.fixed_view_mut::<3, 3>(3, 0).copy_from(&(s * self.mass));
-        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.rotational_at_origin());
+        out.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&self.rotational_at_origin());
         out
     }
 
@@ -111,14 +129,21 @@ impl<T: Real> core::ops::Add for Inertia<T> {
     fn add(self, o: Self) -> Self {
         let mass = self.mass + o.mass;
         if mass == T::zero() {
-            return Self { mass, com: Vector3::zeros(), rotational: self.rotational + o.rotational };
+            return Self {
+                mass,
+                com: Vector3::zeros(),
+                rotational: self.rotational + o.rotational,
+            };
         }
         let com = (self.com * self.mass + o.com * o.mass) / mass;
         let s1 = skew(&(self.com - com));
         let s2 = skew(&(o.com - com));
-        let rotational =
-            self.rotational + o.rotational - s1 * s1 * self.mass - s2 * s2 * o.mass;
-        Self { mass, com, rotational }
+        let rotational = self.rotational + o.rotational - s1 * s1 * self.mass - s2 * s2 * o.mass;
+        Self {
+            mass,
+            com,
+            rotational,
+        }
     }
 }
 

@@ -24,7 +24,10 @@ impl<T: Real> Motion<T> {
     /// The zero twist.
     #[inline]
     pub fn zero() -> Self {
-        Self { linear: Vector3::zeros(), angular: Vector3::zeros() }
+        Self {
+            linear: Vector3::zeros(),
+            angular: Vector3::zeros(),
+        }
     }
 
     /// From its linear and angular parts.
@@ -57,7 +60,10 @@ impl<T: Real> Motion<T> {
     /// From a 6-vector `[v; ω]`.
     #[inline]
     pub fn from_vector(v: &Vector6<T>) -> Self {
-        Self { linear: Vector3::new(v[0], v[1], v[2]), angular: Vector3::new(v[3], v[4], v[5]) }
+        Self {
+            linear: Vector3::new(v[0], v[1], v[2]),
+            angular: Vector3::new(v[3], v[4], v[5]),
+        }
     }
 
     /// Motion cross product `self × m`: `[ω × v_m + v × ω_m; ω × ω_m]`
@@ -89,7 +95,10 @@ impl<T: Real> Motion<T> {
     /// Scales both parts.
     #[inline]
     pub fn scale(&self, s: T) -> Self {
-        Self { linear: self.linear * s, angular: self.angular * s }
+        Self {
+            linear: self.linear * s,
+            angular: self.angular * s,
+        }
     }
 }
 
@@ -97,7 +106,10 @@ impl<T: Real> core::ops::Add for Motion<T> {
     type Output = Self;
     #[inline]
     fn add(self, o: Self) -> Self {
-        Self { linear: self.linear + o.linear, angular: self.angular + o.angular }
+        Self {
+            linear: self.linear + o.linear,
+            angular: self.angular + o.angular,
+        }
     }
 }
 
@@ -105,7 +117,10 @@ impl<T: Real> core::ops::Sub for Motion<T> {
     type Output = Self;
     #[inline]
     fn sub(self, o: Self) -> Self {
-        Self { linear: self.linear - o.linear, angular: self.angular - o.angular }
+        Self {
+            linear: self.linear - o.linear,
+            angular: self.angular - o.angular,
+        }
     }
 }
 
@@ -113,7 +128,10 @@ impl<T: Real> core::ops::Neg for Motion<T> {
     type Output = Self;
     #[inline]
     fn neg(self) -> Self {
-        Self { linear: -self.linear, angular: -self.angular }
+        Self {
+            linear: -self.linear,
+            angular: -self.angular,
+        }
     }
 }
 

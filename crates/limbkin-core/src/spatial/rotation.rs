@@ -45,7 +45,7 @@ pub fn rot_z<T: Real>(angle: T) -> Matrix3<T> {
 /// # Example
 /// ```
 /// use limbkin_core::spatial::rotation::{rpy_to_matrix, matrix_to_rpy};
-/// let r = rpy_to_matrix(0.1, -0.4, 2.0);
+/// let r = rpy_to_matrix(0.1f64, -0.4, 2.0);
 /// let (roll, pitch, yaw) = matrix_to_rpy(&r);
 /// assert!((roll - 0.1).abs() < 1e-14 && (pitch + 0.4).abs() < 1e-14 && (yaw - 2.0).abs() < 1e-14);
 /// ```

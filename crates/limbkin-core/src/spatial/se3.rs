@@ -33,25 +33,37 @@ impl<T: Real> SE3<T> {
     /// ```
     #[inline]
     pub fn identity() -> Self {
-        Self { rotation: Matrix3::identity(), translation: Vector3::zeros() }
+        Self {
+            rotation: Matrix3::identity(),
+            translation: Vector3::zeros(),
+        }
     }
 
     /// A transform from its rotation and translation.
     #[inline]
     pub fn new(rotation: Matrix3<T>, translation: Vector3<T>) -> Self {
-        Self { rotation, translation }
+        Self {
+            rotation,
+            translation,
+        }
     }
 
     /// A pure translation.
     #[inline]
     pub fn from_translation(translation: Vector3<T>) -> Self {
-        Self { rotation: Matrix3::identity(), translation }
+        Self {
+            rotation: Matrix3::identity(),
+            translation,
+        }
     }
 
     /// A pure rotation.
     #[inline]
     pub fn from_rotation(rotation: Matrix3<T>) -> Self {
-        Self { rotation, translation: Vector3::zeros() }
+        Self {
+            rotation,
+            translation: Vector3::zeros(),
+        }
     }
 
     /// From a 4×4 homogeneous matrix (its last row is ignored).
@@ -99,7 +111,10 @@ impl<T: Real> SE3<T> {
     #[inline]
     pub fn inverse(&self) -> Self {
         let rt = self.rotation.transpose();
-        Self { rotation: rt, translation: -(rt * self.translation) }
+        Self {
+            rotation: rt,
+            translation: -(rt * self.translation),
+        }
     }
 
     /// Inverts in place.
@@ -136,14 +151,19 @@ impl<T: Real> SE3<T> {
     #[inline]
     pub fn act_motion(&self, m: &Motion<T>) -> Motion<T> {
         let angular = self.rotation * m.angular;
-        Motion { linear: self.rotation * m.linear + self.translation.cross(&angular), angular }
+        Motion {
+            linear: self.rotation * m.linear + self.translation.cross(&angular),
+            angular,
+        }
     }
 
     /// Inverse twist action `bXa · m_a`: `ω_b = Rᵀ ω_a`, `v_b = Rᵀ (v_a - p × ω_a)`.
     #[inline]
     pub fn act_inv_motion(&self, m: &Motion<T>) -> Motion<T> {
         Motion {
-            linear: self.rotation.tr_mul(&(m.linear - self.translation.cross(&m.angular))),
+            linear: self
+                .rotation
+                .tr_mul(&(m.linear - self.translation.cross(&m.angular))),
             angular: self.rotation.tr_mul(&m.angular),
         }
     }
@@ -152,7 +172,10 @@ impl<T: Real> SE3<T> {
     #[inline]
     pub fn act_force(&self, f: &Force<T>) -> Force<T> {
         let linear = self.rotation * f.linear;
-        Force { linear, angular: self.rotation * f.angular + self.translation.cross(&linear) }
+        Force {
+            linear,
+            angular: self.rotation * f.angular + self.translation.cross(&linear),
+        }
     }
 
     /// Inverse wrench action: `f_b = Rᵀ f_a`, `n_b = Rᵀ (n_a - p × f_a)`.
@@ -160,7 +183,9 @@ impl<T: Real> SE3<T> {
     pub fn act_inv_force(&self, f: &Force<T>) -> Force<T> {
         Force {
             linear: self.rotation.tr_mul(&f.linear),
-            angular: self.rotation.tr_mul(&(f.angular - self.translation.cross(&f.linear))),
+            angular: self
+                .rotation
+                .tr_mul(&(f.angular - self.translation.cross(&f.linear))),
         }
     }
 
@@ -177,7 +202,10 @@ impl<T: Real> SE3<T> {
 
     /// True when every entry is finite.
     pub fn is_finite(&self) -> bool {
-        self.rotation.iter().chain(self.translation.iter()).all(|x| x.is_finite())
+        self.rotation
+            .iter()
+            .chain(self.translation.iter())
+            .all(|x| x.is_finite())
     }
 
     /// Converts the scalar type (for example `f64` → `f32`).

@@ -1,0 +1,12 @@
+//! The one integration-test crate of limbkin-core (nalgebra's layout): modules below.
+
+mod common;
+
+mod conventions;
+mod dh_vs_urdf;
+mod finite_differences;
+mod model_building;
+mod no_alloc;
+mod scalar_f32;
+mod spatial_identities;
+mod worked_examples;

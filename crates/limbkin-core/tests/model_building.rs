@@ -1,0 +1,221 @@
+//! Model validation, URDF structure handling, diagnostics and inertia folding.
+
+use crate::common::{panda, PANDA_URDF};
+use limbkin_core::parse::urdf::UrdfOptions;
+use limbkin_core::{
+    ChainBuilder, DiagnosticKind, Error, Inertia, JointKind, JointLimits, Model, SE3,
+};
+use nalgebra::{Matrix3, Vector3};
+
+fn urdf(body: &str) -> String {
+    format!("<robot name=\"t\">{body}</robot>")
+}
+
+const TWO_LINKS: &str = r#"<link name="a"/><link name="b"/>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+  <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#;
+
+fn from(xml: &str) -> limbkin_core::Result<Model<f64>> {
+    Model::from_urdf_str(xml, &UrdfOptions::default())
+}
+
+#[test]
+fn malformed_and_inconsistent_urdfs_give_typed_errors() {
+    let cases = [
+        ("<robot", "malformed URDF"),
+        (
+            &urdf(r#"<link name="a"/><link name="a"/>"#) as &str,
+            "duplicate link name",
+        ),
+        (
+            &urdf(
+                r#"<link name="a"/><joint name="j" type="revolute"><parent link="a"/><child link="zz"/><limit upper="1" velocity="1"/></joint>"#,
+            ),
+            "does not exist",
+        ),
+        (
+            &urdf(r#"<link name="a"/><link name="b"/><link name="c"/>"#),
+            "several root links",
+        ),
+        (&urdf(&TWO_LINKS.replace("0 0 1", "0 0 0")), "axis is zero"),
+        (
+            &urdf(&TWO_LINKS.replace("revolute", "floating")),
+            "not supported",
+        ),
+        (
+            &urdf(&TWO_LINKS.replace("lower=\"-1\"", "lower=\"2\"")),
+            "lower limit is above",
+        ),
+        (
+            &urdf(
+                r#"<link name="a"/><link name="b"/><joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint>"#,
+            ),
+            "no movable joint",
+        ),
+    ];
+    for (xml, needle) in cases {
+        let err = from(xml).unwrap_err();
+        assert!(
+            matches!(err, Error::Urdf { .. } | Error::InvalidModel(_)),
+            "{err:?}"
+        );
+        assert!(err.to_string().contains(needle), "{needle:?} not in {err}");
+    }
+    let nan = urdf(&TWO_LINKS.replace("<axis", "<origin xyz=\"NaN 0 0\"/><axis"));
+    assert!(from(&nan).is_err());
+}
+
+#[test]
+fn chain_selection_by_base_and_tip() {
+    // the Panda has three leaves (hand fingers): the error lists them
+    let err = Model::from_urdf_str(PANDA_URDF, &UrdfOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("panda_leftfinger") && err.contains("panda_rightfinger"),
+        "{err}"
+    );
+    let m = panda();
+    assert_eq!(m.dof(), 7);
+    assert_eq!(m.joints()[0].name, "panda_joint1");
+    assert_eq!(m.base_name(), "panda_link0");
+    // every link is a frame, fingers included
+    for l in [
+        "panda_link0",
+        "panda_link8",
+        "panda_hand",
+        "panda_leftfinger",
+    ] {
+        assert!(m.frame_id(l).is_ok(), "{l}");
+    }
+    // a tip that is not below the base
+    let opts = UrdfOptions {
+        base: Some("panda_link5".into()),
+        tip: Some("panda_link2".into()),
+        ..Default::default()
+    };
+    assert!(Model::from_urdf_str(PANDA_URDF, &opts)
+        .unwrap_err()
+        .to_string()
+        .contains("not below"));
+    // a sub-chain: base in the middle of the arm
+    let opts = UrdfOptions {
+        base: Some("panda_link3".into()),
+        tip: Some("panda_leftfinger".into()),
+        ..Default::default()
+    };
+    let sub = Model::from_urdf_str(PANDA_URDF, &opts).unwrap();
+    assert_eq!(sub.dof(), 5); // joints 4..7 and the left finger
+    assert_eq!(sub.joints()[4].kind, JointKind::Prismatic);
+}
+
+#[test]
+fn off_chain_links_fold_their_inertia_into_the_carrying_joint() {
+    let m = panda();
+    let masses = [
+        4.970684, 0.646926, 3.228604, 3.587895, 1.225946, 1.666555, 0.735522,
+    ];
+    for (j, m_link) in m.joints()[..6].iter().zip(masses) {
+        assert!((j.inertia.mass - m_link).abs() < 1e-12);
+    }
+    // joint 7 carries link7, the hand and both fingers (frozen at 0)
+    let j7 = &m.joints()[6].inertia;
+    assert!((j7.mass - (0.735522 + 0.73 + 0.015 * 2.0)).abs() < 1e-12);
+    // its centre of mass is the mass-weighted mean of the parts, placed through the frames
+    let part = |name: &str, mass: f64, com: [f64; 3]| {
+        let f = &m.frames()[m.frame_id(name).unwrap().0];
+        assert_eq!(f.parent, 7);
+        f.placement.transform_point(&Vector3::from(com)) * mass
+    };
+    let weighted = part("panda_link7", 0.735522, [0.010517, -0.004252, 0.061597])
+        + part("panda_hand", 0.73, [0.0, 0.0015244, 0.0275912])
+        + part("panda_leftfinger", 0.015, [0.0, 0.0145, 0.022])
+        + part("panda_rightfinger", 0.015, [0.0, -0.0145, 0.022]);
+    assert!((j7.com - weighted / j7.mass).amax() < 1e-12);
+}
+
+#[test]
+fn doubtful_inertias_warn_and_strict_mode_rejects_them() {
+    let bad = |ixx: f64, iyy: f64, izz: f64| {
+        urdf(&format!(
+            r#"<link name="a"/><link name="b"><inertial><mass value="1"/><inertia ixx="{ixx}" ixy="0" ixz="0" iyy="{iyy}" iyz="0" izz="{izz}"/></inertial></link>
+            <joint name="j" type="continuous"><parent link="a"/><child link="b"/><axis xyz="1 0 0"/></joint>"#
+        ))
+    };
+    for (xml, kind) in [
+        (
+            bad(-1.0, 1.0, 1.0),
+            DiagnosticKind::InertiaNotPositiveSemidefinite,
+        ),
+        (
+            bad(0.1, 0.1, 1.0),
+            DiagnosticKind::InertiaTriangleInequality,
+        ),
+        (bad(0.0, 0.0, 0.0), DiagnosticKind::ZeroInertiaWithMass),
+    ] {
+        let m = from(&xml).unwrap();
+        assert_eq!(m.diagnostics().len(), 1);
+        assert_eq!(m.diagnostics()[0].kind, kind);
+        assert_eq!(m.diagnostics()[0].link, "b");
+        let strict = UrdfOptions {
+            strict: true,
+            ..Default::default()
+        };
+        let err = Model::from_urdf_str(&xml, &strict).unwrap_err();
+        assert!(err.to_string().contains("\"b\""), "{err}");
+    }
+    assert!(from(&bad(1.0, 1.0, 1.0)).unwrap().diagnostics().is_empty());
+    let negative = bad(1.0, 1.0, 1.0).replace("mass value=\"1\"", "mass value=\"-1\"");
+    assert!(from(&negative)
+        .unwrap_err()
+        .to_string()
+        .contains("negative mass"));
+}
+
+#[test]
+fn builder_rejects_meaningless_models() {
+    let j = |b: ChainBuilder<f64>| b.joint("a", JointKind::Revolute, SE3::identity(), Vector3::z());
+    assert!(ChainBuilder::<f64>::new().build().is_err());
+    assert!(j(ChainBuilder::new())
+        .joint("a", JointKind::Revolute, SE3::identity(), Vector3::x())
+        .build()
+        .is_err());
+    assert!(ChainBuilder::<f64>::new()
+        .joint("z", JointKind::Revolute, SE3::identity(), Vector3::zeros())
+        .build()
+        .is_err());
+    assert!(j(ChainBuilder::new())
+        .limits(JointLimits::position(1.0, -1.0))
+        .build()
+        .is_err());
+    let skewed = SE3::new(
+        Matrix3::new(1.0, 0.1, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+        Vector3::zeros(),
+    );
+    assert!(ChainBuilder::<f64>::new()
+        .joint("a", JointKind::Revolute, skewed, Vector3::z())
+        .build()
+        .is_err());
+    let nan_body = Inertia::new(f64::NAN, Vector3::zeros(), Matrix3::identity());
+    assert!(j(ChainBuilder::new()).body("b", nan_body).build().is_err());
+    assert!(j(ChainBuilder::new())
+        .frame("a_frame", SE3::identity())
+        .frame("a_frame", SE3::identity())
+        .build()
+        .is_err());
+    let mut m = j(ChainBuilder::new()).build().unwrap();
+    assert!(m.set_gravity(Vector3::new(0.0, f64::NAN, 0.0)).is_err());
+    assert!(m.set_tool(skewed).is_err());
+}
+
+#[test]
+fn tool_transform_moves_the_tip() {
+    let mut m = panda();
+    let mut ws = limbkin_core::Workspace::new(&m);
+    let q = [0.1, -0.3, 0.2, -1.5, 0.3, 1.2, -0.4];
+    let before = limbkin_core::algo::kinematics::frame_placement(&m, &mut ws, &q, m.tip()).unwrap();
+    let tool = SE3::from_translation(Vector3::new(0.0, 0.0, 0.1));
+    m.set_tool(tool).unwrap();
+    let after = limbkin_core::algo::kinematics::frame_placement(&m, &mut ws, &q, m.tip()).unwrap();
+    assert!((after.translation - before.compose(&tool).translation).amax() < 1e-15);
+}

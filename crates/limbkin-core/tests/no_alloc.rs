@@ -1,0 +1,90 @@
+//! No algorithm allocates once a model and its workspace exist (counting allocator).
+#![allow(unsafe_code)] // a global allocator is unsafe by nature
+
+use crate::common::{panda, Rng};
+use limbkin_core::algo::jacobian::{
+    analytic_jacobian, frame_jacobian, frame_jacobian_time_variation, frame_velocity,
+    joint_jacobians,
+};
+use limbkin_core::algo::kinematics::{
+    forward_kinematics, forward_kinematics_all_frames, frame_placement, update_frame_placements,
+};
+use limbkin_core::{Reference, Workspace};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+/// Counts allocations made by the current thread while `COUNTING` is set (other test
+/// threads do not disturb the count).
+struct CountingAllocator;
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.with(Cell::get) {
+            ALLOCATIONS.with(|a| a.set(a.get() + 1));
+        }
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if COUNTING.with(Cell::get) {
+            ALLOCATIONS.with(|a| a.set(a.get() + 1));
+        }
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAllocator = CountingAllocator;
+
+fn allocations_in(f: impl FnOnce()) -> usize {
+    ALLOCATIONS.with(|a| a.set(0));
+    COUNTING.with(|c| c.set(true));
+    f();
+    COUNTING.with(|c| c.set(false));
+    ALLOCATIONS.with(Cell::get)
+}
+
+#[test]
+fn the_counter_sees_allocations() {
+    assert!(allocations_in(|| drop(std::hint::black_box(vec![1u8; 16]))) >= 1);
+}
+
+#[test]
+fn no_algorithm_allocates_on_a_seven_joint_model() {
+    let model = panda();
+    assert_eq!(model.dof(), 7);
+    let mut ws = Workspace::new(&model);
+    let mut rng = Rng::new(5);
+    let (q, qd) = (rng.configuration(&model), rng.vector(7, 1.0));
+    let frame = model.frame_id("panda_link4").unwrap();
+    let count = allocations_in(|| {
+        for _ in 0..10 {
+            forward_kinematics(&model, &mut ws, &q).unwrap();
+            update_frame_placements(&model, &mut ws);
+            forward_kinematics_all_frames(&model, &mut ws, &q).unwrap();
+            frame_placement(&model, &mut ws, &q, frame).unwrap();
+            joint_jacobians(&model, &mut ws, &q).unwrap();
+            for r in [
+                Reference::Local,
+                Reference::World,
+                Reference::LocalWorldAligned,
+            ] {
+                frame_jacobian(&model, &mut ws, &q, model.tip(), r).unwrap();
+                frame_jacobian(&model, &mut ws, &q, frame, r).unwrap();
+                frame_jacobian_time_variation(&model, &mut ws, &q, &qd, model.tip(), r).unwrap();
+                frame_velocity(&model, &mut ws, &q, &qd, frame, r).unwrap();
+            }
+            analytic_jacobian(&model, &mut ws, &q, model.tip()).unwrap();
+            // error paths with a fixed message do not allocate either
+            assert!(forward_kinematics(&model, &mut ws, &q[..3]).is_err());
+        }
+    });
+    assert_eq!(count, 0, "algorithms allocated {count} times");
+}
