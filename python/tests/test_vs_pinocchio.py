@@ -11,6 +11,8 @@ fails even where values would happen to agree.
 
 from __future__ import annotations
 
+import warnings
+
 import limbkin
 import numpy as np
 import numpy.typing as npt
@@ -39,7 +41,15 @@ def oracle(entry: RobotEntry) -> po.PinChain:
 
 @pytest.fixture(scope="module")
 def robot(entry: RobotEntry) -> limbkin.Robot:
-    return limbkin.Robot.from_urdf(str(entry.urdf), base=entry.base, tip=entry.tip)
+    # vendor URDFs may carry doubtful inertias: they load, with a ModelWarning naming the link
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", limbkin.ModelWarning)
+        r = limbkin.Robot.from_urdf(str(entry.urdf), base=entry.base, tip=entry.tip)
+    for w in caught:
+        assert issubclass(w.category, limbkin.ModelWarning), w
+        assert 'link "' in str(w.message), w
+    assert len(caught) == len(r.diagnostics)
+    return r
 
 
 @pytest.fixture(scope="module")

@@ -22,7 +22,9 @@ fn from(xml: &str) -> limbkin_core::Result<Model<f64>> {
 #[test]
 fn malformed_and_inconsistent_urdfs_give_typed_errors() {
     let cases = [
-        ("<robot", "malformed URDF"),
+        ("<robot", "malformed XML"),
+        ("<robot name=\"t\">\n<link name=\"a\">\n</robot>", "at 3:1"),
+        ("<sdf/>", "expected <robot>"),
         (
             &urdf(r#"<link name="a"/><link name="a"/>"#) as &str,
             "duplicate link name",
@@ -61,6 +63,13 @@ fn malformed_and_inconsistent_urdfs_give_typed_errors() {
         );
         assert!(err.to_string().contains(needle), "{needle:?} not in {err}");
     }
+    // structure errors name the element and its line
+    let xml = "<robot name=\"t\">\n<link name=\"a\"/>\n<link name=\"b\"/>\n<joint name=\"j\" type=\"continuous\">\n<parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 0\"/></joint></robot>";
+    let err = from(xml).unwrap_err().to_string();
+    assert!(err.contains("joint \"j\" (line 4)"), "{err}");
+    // geometry is not read: a texture without filename (seen in iCub's URDF) is fine
+    let textured = urdf(&TWO_LINKS.replace("<link name=\"b\"/>", "<link name=\"b\"><visual><geometry><box size=\"1 1 1\"/></geometry><material name=\"m\"><texture/></material></visual></link>"));
+    assert_eq!(from(&textured).unwrap().dof(), 1);
     let nan = urdf(&TWO_LINKS.replace("<axis", "<origin xyz=\"NaN 0 0\"/><axis"));
     assert!(from(&nan).is_err());
 }

@@ -5,6 +5,7 @@ use alloc::string::String;
 /// Kinds of doubtful data that load with a warning (an error in strict mode).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum DiagnosticKind {
     /// The rotational inertia has a negative eigenvalue.
     InertiaNotPositiveSemidefinite,
@@ -16,6 +17,7 @@ pub enum DiagnosticKind {
 
 /// One warning, naming the link it concerns.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Diagnostic {
     /// What is doubtful.
     pub kind: DiagnosticKind,

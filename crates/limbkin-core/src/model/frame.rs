@@ -6,10 +6,12 @@ use alloc::string::String;
 
 /// Index of a frame in [`Model::frames`](crate::Model::frames).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FrameId(pub usize);
 
 /// What a frame stands for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum FrameKind {
     /// A link of the URDF or a DH link frame.
     Link,
@@ -21,6 +23,7 @@ pub enum FrameKind {
 
 /// A frame `f` rigidly attached to joint `parent`: `o_m_f = o_m_i[parent] · placement`.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Frame<T: Real> {
     /// Unique name.
     pub name: String,

@@ -9,6 +9,7 @@ use nalgebra::{Matrix3, Vector3};
 /// What a movable joint does. Fixed joints never reach the model: their transforms
 /// are folded into the next joint's placement and their links become frames.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum JointKind {
     /// Rotation by `q` (rad) about the unit axis. A "continuous" joint is a revolute
     /// joint with infinite position limits; it takes one angle.
@@ -20,6 +21,7 @@ pub enum JointKind {
 /// The axis, sorted once at build time so that `calc` takes a fast path for the
 /// (very common) coordinate axes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) enum AxisKind {
     X,
     Y,
@@ -30,6 +32,7 @@ pub(crate) enum AxisKind {
 /// A movable joint: `li_m_i(q) = placement · X_J(q)` with `X_J` a rotation about or a
 /// translation along `axis`, both expressed in the joint's own frame.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Joint<T: Real> {
     /// Joint name (unique in the model).
     pub name: String,

@@ -5,6 +5,7 @@ use crate::Real;
 /// Position, velocity and effort limits of one joint. Unbounded entries are ±∞
 /// (a continuous joint has `lower = -∞`, `upper = +∞`).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct JointLimits<T: Real> {
     /// Lowest position (rad or m).
     pub lower: T,

@@ -38,6 +38,7 @@ pub enum Reference {
 /// `Model::from_urdf_str` (feature `urdf`); immutable afterwards except for the tool
 /// transform and gravity, which do not change any buffer size.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Model<T: Real> {
     pub(crate) name: String,
     pub(crate) base_name: String,

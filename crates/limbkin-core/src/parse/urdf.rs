@@ -73,11 +73,91 @@ impl Model<f64> {
     /// assert!(model.joints()[0].limits.upper.is_infinite()); // continuous: one angle, no limits
     /// ```
     pub fn from_urdf_str(xml: &str, options: &UrdfOptions) -> Result<Self> {
+        let (kinematic_xml, lines) = strip_geometry(xml)?;
         // urdf-rs is not panic-free on every malformed input; keep panics away from users
-        let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(xml))
+        let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(&kinematic_xml))
             .map_err(|_| urdf_err("the URDF parser failed on this document", None))?
             .map_err(|e| urdf_err(format!("malformed URDF: {e}"), None))?;
-        build(&parsed, options)
+        build(&parsed, options).map_err(|e| with_line(e, &lines))
+    }
+}
+
+/// Line of each `link "name"` / `joint "name"` element, for error messages.
+type Lines = HashMap<String, u32>;
+
+/// Checks the XML (errors carry line and column), records element lines, and removes the
+/// `visual`, `collision`, `material`, `gazebo` and `transmission` elements: kinematics and
+/// dynamics never read them, and urdf-rs rejects some vendor geometry (e.g. `<texture/>`).
+fn strip_geometry(xml: &str) -> Result<(String, Lines)> {
+    let doc = roxmltree::Document::parse(xml)
+        .map_err(|e| urdf_err(format!("malformed XML: {e}"), None))?;
+    let root = doc.root_element();
+    if root.tag_name().name() != "robot" {
+        let pos = doc.text_pos_at(root.range().start);
+        return Err(urdf_err(
+            format!(
+                "the root element is <{}>, expected <robot> (line {})",
+                root.tag_name().name(),
+                pos.row
+            ),
+            None,
+        ));
+    }
+    let mut lines = Lines::new();
+    let mut cut: Vec<std::ops::Range<usize>> = Vec::new();
+    for node in root.descendants().filter(|n| n.is_element()) {
+        let tag = node.tag_name().name();
+        if matches!(tag, "link" | "joint") && node.parent() == Some(root) {
+            if let Some(name) = node.attribute("name") {
+                lines.insert(
+                    format!("{tag} {name:?}"),
+                    doc.text_pos_at(node.range().start).row,
+                );
+            }
+        }
+        let drop = matches!(tag, "visual" | "collision" | "gazebo" | "transmission")
+            || (tag == "material" && node.parent() == Some(root));
+        if drop && !cut.last().is_some_and(|r| r.contains(&node.range().start)) {
+            cut.push(node.range());
+        }
+    }
+    let mut out = String::with_capacity(xml.len());
+    let mut at = 0;
+    for r in cut {
+        out.push_str(&xml[at..r.start]);
+        at = r.end;
+    }
+    out.push_str(&xml[at..]);
+    Ok((out, lines))
+}
+
+fn with_line(e: Error, lines: &Lines) -> Error {
+    match e {
+        Error::Urdf {
+            message,
+            element: Some(el),
+        } => {
+            let element = match lines.get(&el) {
+                Some(line) => format!("{el} (line {line})"),
+                None => el,
+            };
+            Error::Urdf {
+                message,
+                element: Some(element),
+            }
+        }
+        Error::InvalidModel(message) => {
+            // validation names the element as `joint "x"` / `link "x"`: add its line
+            let line = lines
+                .iter()
+                .find(|(el, _)| message.contains(el.as_str()))
+                .map(|(_, l)| *l);
+            match line {
+                Some(l) => Error::InvalidModel(format!("{message} (line {l})")),
+                None => Error::InvalidModel(message),
+            }
+        }
+        other => other,
     }
 }
 

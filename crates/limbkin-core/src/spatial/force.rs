@@ -6,6 +6,7 @@ use nalgebra::{Vector3, Vector6};
 /// A spatial force `[linear; angular]`: the force `f` and the moment `n` about the
 /// origin of the frame it is expressed in.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Force<T: Real> {
     /// Force `f`.
     pub linear: Vector3<T>,

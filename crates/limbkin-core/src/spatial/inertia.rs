@@ -8,6 +8,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3};
 /// mass `m`, centre of mass `c` (in the frame the inertia is expressed in) and the
 /// rotational inertia `I_c` about the centre of mass (in that frame's axes).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Inertia<T: Real> {
     /// Mass `m` (kg).
     pub mass: T,

@@ -7,6 +7,7 @@ use nalgebra::{Vector3, Vector6};
 /// A spatial motion vector `[linear; angular]`: the velocity `v` of the point at
 /// the origin of the frame it is expressed in, and the angular velocity `ω`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Motion<T: Real> {
     /// Linear part `v`.
     pub linear: Vector3<T>,

@@ -10,6 +10,7 @@ use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3};
 /// composition and the actions on twists and wrenches are a few 3×3 products.
 #[doc(alias = "aMb")]
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SE3<T: Real> {
     /// Rotation `R` (columns: the axes of `b` expressed in `a`).
     pub rotation: Matrix3<T>,

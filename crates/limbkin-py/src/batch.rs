@@ -1,0 +1,69 @@
+//! Running one algorithm over a batch of states: GIL released, rayon above a threshold,
+//! each row computed by exactly the code of a single call (so results are bit-identical).
+
+use limbkin_core::{Model, Workspace};
+use pyo3::prelude::*;
+use rayon::prelude::*;
+use std::sync::Mutex;
+
+/// Below this many rows one thread does the work (spawning costs more than it saves).
+const PARALLEL_THRESHOLD: usize = 256;
+/// Rows per rayon task at least, so that a task amortizes its workspace.
+const MIN_ROWS_PER_TASK: usize = 64;
+
+/// Workspaces kept for reuse by single calls (one per concurrently calling thread).
+#[derive(Default)]
+pub struct WorkspacePool(Mutex<Vec<Workspace<f64>>>);
+
+impl WorkspacePool {
+    /// Runs `f` with a workspace of `model` taken from the pool (or made), then returns it.
+    pub fn with<R>(&self, model: &Model<f64>, f: impl FnOnce(&mut Workspace<f64>) -> R) -> R {
+        let taken = self.0.lock().map(|mut p| p.pop()).unwrap_or(None);
+        let mut ws = taken
+            .filter(|w| w.dof() == model.dof())
+            .unwrap_or_else(|| Workspace::new(model));
+        let r = f(&mut ws);
+        if let Ok(mut p) = self.0.lock() {
+            p.push(ws);
+        }
+        r
+    }
+}
+
+/// Fills `out` (rows of `stride` values) with `f(model, ws, row, out_row)` for `rows` rows.
+pub fn run<F>(
+    py: Python<'_>,
+    model: &Model<f64>,
+    pool: &WorkspacePool,
+    rows: usize,
+    out: &mut [f64],
+    stride: usize,
+    f: F,
+) -> limbkin_core::Result<()>
+where
+    F: Fn(&Model<f64>, &mut Workspace<f64>, usize, &mut [f64]) -> limbkin_core::Result<()> + Sync,
+{
+    debug_assert_eq!(out.len(), rows * stride);
+    if rows <= 1 {
+        return pool.with(model, |ws| {
+            (0..rows).try_for_each(|i| f(model, ws, i, &mut out[i * stride..(i + 1) * stride]))
+        });
+    }
+    py.detach(|| {
+        if rows < PARALLEL_THRESHOLD || stride == 0 {
+            pool.with(model, |ws| {
+                out.chunks_mut(stride.max(1))
+                    .enumerate()
+                    .try_for_each(|(i, row)| f(model, ws, i, row))
+            })
+        } else {
+            out.par_chunks_mut(stride)
+                .enumerate()
+                .with_min_len(MIN_ROWS_PER_TASK)
+                .try_for_each_init(
+                    || Workspace::new(model),
+                    |ws, (i, row)| f(model, ws, i, row),
+                )
+        }
+    })
+}

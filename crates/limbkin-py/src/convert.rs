@@ -1,0 +1,201 @@
+//! numpy ⇄ Rust: one conversion per argument, shape and value checks with messages that
+//! name the argument, the expected and the received shape.
+
+use numpy::{
+    PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// A checked, C-contiguous float64 input of shape `(width,)` or `(B, width)`.
+pub struct Input<'py> {
+    array: PyReadonlyArrayDyn<'py, f64>,
+    /// `Some(B)` for a batch, `None` for a single vector.
+    pub batch: Option<usize>,
+}
+
+impl<'py> Input<'py> {
+    /// The data, row-major.
+    pub fn data(&self) -> &[f64] {
+        self.array.as_slice().expect("inputs are made C-contiguous")
+    }
+
+    /// Number of rows (1 for a single vector).
+    pub fn rows(&self) -> usize {
+        self.batch.unwrap_or(1)
+    }
+}
+
+fn shape_str(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => format!(
+            "({})",
+            shape
+                .iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// Any array-like → C-contiguous float64 array (ints and float32 converted once; complex,
+/// object and string data rejected with `TypeError`).
+pub fn as_float_array<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        if a.is_c_contiguous() {
+            return Ok(a.clone());
+        }
+    }
+    let py = obj.py();
+    let np = py.import("numpy")?;
+    let arr = np.call_method1("asarray", (obj,))?;
+    let kind: String = arr.getattr("dtype")?.getattr("kind")?.extract()?;
+    match kind.as_str() {
+        "b" | "i" | "u" | "f" => {}
+        "c" => {
+            return Err(PyTypeError::new_err(format!(
+                "{name}: complex values are not supported"
+            )))
+        }
+        _ => {
+            let dtype = arr.getattr("dtype")?.str()?.to_string();
+            return Err(PyTypeError::new_err(format!(
+                "{name}: expected real numbers, got an array of dtype {dtype}"
+            )));
+        }
+    }
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("dtype", np.getattr("float64")?)?;
+    let arr = np.call_method("ascontiguousarray", (arr,), Some(&kwargs))?;
+    Ok(arr.cast_into::<PyArrayDyn<f64>>()?)
+}
+
+fn check_finite(name: &str, data: &[f64], width: usize) -> PyResult<()> {
+    if let Some(i) = data.iter().position(|x| !x.is_finite()) {
+        let at = if data.len() > width {
+            format!("[{}, {}]", i / width, i % width)
+        } else {
+            format!("[{i}]")
+        };
+        return Err(PyValueError::new_err(format!(
+            "{name}: NaN or inf at {name}{at}"
+        )));
+    }
+    Ok(())
+}
+
+/// A vector of length `width` or a batch `(B, width)`, finite.
+pub fn vectors<'py>(obj: &Bound<'py, PyAny>, name: &str, width: usize) -> PyResult<Input<'py>> {
+    let arr = as_float_array(obj, name)?;
+    let batch = match arr.shape() {
+        [n] if *n == width => None,
+        [b, n] if *n == width => Some(*b),
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "{name}: expected shape ({width},) or (B, {width}), got {}",
+                shape_str(other)
+            )))
+        }
+    };
+    let array = arr
+        .try_readonly()
+        .map_err(|e| PyValueError::new_err(format!("{name}: cannot read the array ({e})")))?;
+    let input = Input { array, batch };
+    check_finite(name, input.data(), width)?;
+    Ok(input)
+}
+
+/// A second argument that must have the same batch shape as the first (`qd` with `q`).
+pub fn vectors_like<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+    width: usize,
+    like: &Input<'_>,
+    like_name: &str,
+) -> PyResult<Input<'py>> {
+    let input = vectors(obj, name, width)?;
+    if input.batch != like.batch {
+        let shape = |b: Option<usize>| match b {
+            Some(b) => format!("({b}, {width})"),
+            None => format!("({width},)"),
+        };
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected shape {} like {like_name}, got {}",
+            shape(like.batch),
+            shape(input.batch)
+        )));
+    }
+    Ok(input)
+}
+
+/// A fixed-shape finite matrix (e.g. a 4×4 transform), row-major.
+pub fn fixed<'py>(obj: &Bound<'py, PyAny>, name: &str, shape: &[usize]) -> PyResult<Vec<f64>> {
+    let arr = as_float_array(obj, name)?;
+    if arr.shape() != shape {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected shape {}, got {}",
+            shape_str(shape),
+            shape_str(arr.shape())
+        )));
+    }
+    let data = arr
+        .try_readonly()
+        .map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?
+        .as_slice()?
+        .to_vec();
+    check_finite(name, &data, *shape.last().unwrap_or(&1))?;
+    Ok(data)
+}
+
+/// The output array: the user's `out` (checked: float64, C-contiguous, writeable, exact
+/// shape) or a new one.
+pub fn output<'py>(
+    py: Python<'py>,
+    out: Option<&Bound<'py, PyAny>>,
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    match out {
+        None => Ok(PyArrayDyn::zeros(py, shape.to_vec(), false)),
+        Some(o) => {
+            let a = o
+                .cast::<PyArrayDyn<f64>>()
+                .map_err(|_| PyTypeError::new_err("out: expected a float64 numpy array"))?;
+            if a.shape() != shape {
+                return Err(PyValueError::new_err(format!(
+                    "out: expected shape {}, got {}",
+                    shape_str(shape),
+                    shape_str(a.shape())
+                )));
+            }
+            if !a.is_c_contiguous() {
+                return Err(PyValueError::new_err("out: expected a C-contiguous array"));
+            }
+            Ok(a.clone())
+        }
+    }
+}
+
+/// Mutable access to an output array.
+pub fn writable<'py>(a: &Bound<'py, PyArrayDyn<f64>>) -> PyResult<PyReadwriteArrayDyn<'py, f64>> {
+    a.try_readwrite().map_err(|e| {
+        PyValueError::new_err(format!(
+            "out: cannot write the array ({e}); is it read-only or also an input?"
+        ))
+    })
+}
+
+/// The output shape: `item` with a leading batch axis when the input was batched.
+pub fn batched_shape(batch: Option<usize>, item: &[usize]) -> Vec<usize> {
+    let mut s = Vec::with_capacity(item.len() + 1);
+    if let Some(b) = batch {
+        s.push(b);
+    }
+    s.extend_from_slice(item);
+    s
+}

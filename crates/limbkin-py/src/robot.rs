@@ -1,0 +1,586 @@
+//! `limbkin.Robot`: a model, a pool of workspaces, and thin numpy wrappers over the core.
+
+use crate::batch::{run, WorkspacePool};
+use crate::convert::{batched_shape, output, vectors, vectors_like, writable};
+use crate::errors::{IntoPy, ModelWarning};
+use crate::spec;
+use limbkin_core::algo::jacobian::{
+    analytic_jacobian, frame_jacobian, frame_jacobian_time_variation,
+};
+use limbkin_core::algo::kinematics::{forward_kinematics, frame_placement};
+use limbkin_core::parse::urdf::UrdfOptions;
+use limbkin_core::{DhConvention, FrameId, JointKind, Model, Reference, Workspace, SE3};
+use nalgebra::{Matrix6xX, Vector3};
+use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods};
+use pyo3::exceptions::{PyKeyError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyTuple};
+use std::ffi::CString;
+use std::path::PathBuf;
+
+/// A serial chain (robot arm or limb) and everything computed on it.
+///
+/// Conventions: 6-vectors are `[linear; angular]`; poses are 4×4 homogeneous matrices in
+/// the base frame; `reference` is `"local"`, `"world"` or `"local_world_aligned"` as in
+/// Pinocchio; continuous joints take one angle.
+#[pyclass(module = "limbkin._limbkin", name = "Robot")]
+pub struct Robot {
+    pub(crate) model: Model<f64>,
+    pool: WorkspacePool,
+}
+
+fn reference(s: &str) -> PyResult<Reference> {
+    match s.to_ascii_lowercase().as_str() {
+        "local" => Ok(Reference::Local),
+        "world" => Ok(Reference::World),
+        "local_world_aligned" | "lwa" => Ok(Reference::LocalWorldAligned),
+        _ => Err(PyValueError::new_err(format!(
+            "reference: expected \"local\", \"world\" or \"local_world_aligned\", got {s:?}"
+        ))),
+    }
+}
+
+fn write_pose(m: &SE3<f64>, out: &mut [f64]) {
+    for r in 0..3 {
+        for c in 0..3 {
+            out[4 * r + c] = m.rotation[(r, c)];
+        }
+        out[4 * r + 3] = m.translation[r];
+    }
+    out[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+}
+
+fn write_matrix(j: &Matrix6xX<f64>, out: &mut [f64]) {
+    let n = j.ncols();
+    for c in 0..n {
+        for r in 0..6 {
+            out[r * n + c] = j[(r, c)];
+        }
+    }
+}
+
+impl Robot {
+    pub(crate) fn new(py: Python<'_>, model: Model<f64>) -> PyResult<Self> {
+        let category = py.get_type::<ModelWarning>();
+        for d in model.diagnostics() {
+            let msg = CString::new(d.message.clone()).unwrap_or_default();
+            PyErr::warn(py, category.as_any(), &msg, 2)?;
+        }
+        Ok(Self {
+            model,
+            pool: WorkspacePool::default(),
+        })
+    }
+
+    fn frame(&self, frame: Option<&str>) -> PyResult<FrameId> {
+        match frame {
+            None => Ok(self.model.tip()),
+            Some(name) => self
+                .model
+                .frame_id(name)
+                .map_err(|e| PyKeyError::new_err(e.to_string())),
+        }
+    }
+
+    /// Runs `f` on each row of `q` into an output of per-row shape `item`.
+    fn per_row<'py, F>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: Option<&Bound<'py, PyAny>>,
+        item: &[usize],
+        out: Option<&Bound<'py, PyAny>>,
+        f: F,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>>
+    where
+        F: Fn(
+                &Model<f64>,
+                &mut Workspace<f64>,
+                &[f64],
+                &[f64],
+                &mut [f64],
+            ) -> limbkin_core::Result<()>
+            + Sync,
+    {
+        let dof = self.model.dof();
+        let q = vectors(q, "q", dof)?;
+        let qd = qd
+            .map(|v| vectors_like(v, "qd", dof, &q, "q"))
+            .transpose()?;
+        let result = output(py, out, &batched_shape(q.batch, item))?;
+        {
+            let mut w = writable(&result)?;
+            let data = w.as_slice_mut()?;
+            let stride: usize = item.iter().product();
+            let (qs, qds) = (q.data(), qd.as_ref().map(|v| v.data()));
+            run(
+                py,
+                &self.model,
+                &self.pool,
+                q.rows(),
+                data,
+                stride,
+                |model, ws, i, row| {
+                    let qi = &qs[i * dof..(i + 1) * dof];
+                    let qdi = qds.map(|v| &v[i * dof..(i + 1) * dof]).unwrap_or(&[]);
+                    f(model, ws, qi, qdi, row)
+                },
+            )
+            .py()?;
+        }
+        Ok(result)
+    }
+}
+
+#[pymethods]
+impl Robot {
+    /// Robot.from_urdf(path, base=None, tip=None, strict=False)
+    ///
+    /// The chain `base → tip` of a URDF file (defaults: the root link, and the single leaf).
+    /// Doubtful inertias warn with `ModelWarning`; `strict=True` makes them `ModelError`.
+    #[staticmethod]
+    #[pyo3(signature = (path, base=None, tip=None, strict=false))]
+    fn from_urdf(
+        py: Python<'_>,
+        path: PathBuf,
+        base: Option<String>,
+        tip: Option<String>,
+        strict: bool,
+    ) -> PyResult<Self> {
+        let model = Model::from_urdf_file(&path, &UrdfOptions { base, tip, strict }).py()?;
+        Self::new(py, model)
+    }
+
+    /// Robot.from_urdf_string(xml, base=None, tip=None, strict=False): as `from_urdf`, from text.
+    #[staticmethod]
+    #[pyo3(signature = (xml, base=None, tip=None, strict=false))]
+    fn from_urdf_string(
+        py: Python<'_>,
+        xml: &str,
+        base: Option<String>,
+        tip: Option<String>,
+        strict: bool,
+    ) -> PyResult<Self> {
+        let model = Model::from_urdf_str(xml, &UrdfOptions { base, tip, strict }).py()?;
+        Self::new(py, model)
+    }
+
+    /// Robot.from_dh(rows, convention="standard", base=None, tool=None)
+    ///
+    /// `rows`: dicts with `type` ("R" or "P"), `a`, `alpha`, `d`, `theta` and optional
+    /// `name`, `lower`, `upper`, `velocity`, `effort`, `mass`, `com`, `inertia` (3×3 about
+    /// the centre of mass, DH frame i axes). The joint variable adds to `theta` (R) or `d` (P).
+    /// `convention`: "standard" (Rz(θ)·Tz(d)·Tx(a)·Rx(α)) or "modified" (Craig:
+    /// Rx(α)·Tx(a)·Rz(θ)·Tz(d)). `base`, `tool`: 4×4 transforms.
+    #[staticmethod]
+    #[pyo3(signature = (rows, convention="standard", base=None, tool=None))]
+    fn from_dh(
+        py: Python<'_>,
+        rows: &Bound<'_, PyAny>,
+        convention: &str,
+        base: Option<&Bound<'_, PyAny>>,
+        tool: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let convention = match convention.to_ascii_lowercase().as_str() {
+            "standard" => DhConvention::Standard,
+            "modified" | "craig" => DhConvention::Modified,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "convention: expected \"standard\" or \"modified\", got {other:?}"
+                )))
+            }
+        };
+        let rows = spec::dh_rows(rows)?;
+        let base = base.map(|b| spec::transform(b, "base")).transpose()?;
+        let tool = tool.map(|t| spec::transform(t, "tool")).transpose()?;
+        Self::new(py, Model::from_dh(&rows, convention, base, tool).py()?)
+    }
+
+    /// Builds a robot from the specification dict of `limbkin.ChainBuilder` (use that class).
+    #[staticmethod]
+    #[pyo3(signature = (spec, strict=false))]
+    fn _from_chain(py: Python<'_>, spec: &Bound<'_, PyAny>, strict: bool) -> PyResult<Self> {
+        Self::new(py, spec::chain(spec)?.strict(strict).build().py()?)
+    }
+
+    /// Rebuilds a robot from `__reduce__`'s state (exact round trip).
+    #[staticmethod]
+    fn _from_state(state: &[u8]) -> PyResult<Self> {
+        let model: Model<f64> = postcard::from_bytes(state)
+            .map_err(|e| PyValueError::new_err(format!("invalid Robot state: {e}")))?;
+        Ok(Self {
+            model,
+            pool: WorkspacePool::default(),
+        })
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let bytes = postcard::to_allocvec(&slf.borrow().model)
+            .map_err(|e| PyValueError::new_err(format!("cannot serialize the robot: {e}")))?;
+        let ctor = slf.get_type().getattr("_from_state")?;
+        let args = PyTuple::new(py, [PyBytes::new(py, &bytes)])?;
+        PyTuple::new(py, [ctor, args.into_any()])
+    }
+
+    fn __eq__(&self, other: PyRef<'_, Robot>) -> bool {
+        self.model == other.model
+    }
+
+    fn __repr__(&self) -> String {
+        let names: Vec<&str> = self
+            .model
+            .joints()
+            .iter()
+            .map(|j| j.name.as_str())
+            .collect();
+        let tip = &self.model.frames()[self.model.tip_link().0].name;
+        format!(
+            "Robot(name={:?}, dof={}, base={:?}, tip={:?}, joints={:?})",
+            self.model.name(),
+            self.model.dof(),
+            self.model.base_name(),
+            tip,
+            names
+        )
+    }
+
+    /// Number of joint variables (length of `q`).
+    #[getter]
+    fn dof(&self) -> usize {
+        self.model.dof()
+    }
+
+    /// Model name.
+    #[getter]
+    fn name(&self) -> String {
+        self.model.name().into()
+    }
+
+    /// Name of the base link: every pose and WORLD quantity is expressed in it.
+    #[getter]
+    fn base_name(&self) -> String {
+        self.model.base_name().into()
+    }
+
+    /// Name of the tip link (the tool frame is the tip link composed with `tool`).
+    #[getter]
+    fn tip_name(&self) -> String {
+        self.model.frames()[self.model.tip_link().0].name.clone()
+    }
+
+    /// Names of the joints, base → tip.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.model.joints().iter().map(|j| j.name.clone()).collect()
+    }
+
+    /// "revolute", "continuous" (revolute without position limits) or "prismatic", per joint.
+    #[getter]
+    fn joint_types(&self) -> Vec<&'static str> {
+        self.model
+            .joints()
+            .iter()
+            .map(|j| match j.kind {
+                JointKind::Prismatic => "prismatic",
+                JointKind::Revolute
+                    if !j.limits.lower.is_finite() && !j.limits.upper.is_finite() =>
+                {
+                    "continuous"
+                }
+                JointKind::Revolute => "revolute",
+            })
+            .collect()
+    }
+
+    /// Names of every frame (links, the base, the tool frame, user frames).
+    #[getter]
+    fn frame_names(&self) -> Vec<String> {
+        self.model.frames().iter().map(|f| f.name.clone()).collect()
+    }
+
+    /// Lower position limits, shape (dof,) (-inf where unbounded).
+    #[getter]
+    fn lower_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.model.joints().iter().map(|j| j.limits.lower))
+    }
+
+    /// Upper position limits, shape (dof,) (+inf where unbounded).
+    #[getter]
+    fn upper_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.model.joints().iter().map(|j| j.limits.upper))
+    }
+
+    /// Velocity limits, shape (dof,).
+    #[getter]
+    fn velocity_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.model.joints().iter().map(|j| j.limits.velocity))
+    }
+
+    /// Effort limits, shape (dof,).
+    #[getter]
+    fn effort_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.model.joints().iter().map(|j| j.limits.effort))
+    }
+
+    /// Gravity in the base frame, shape (3,), default (0, 0, -9.81) m/s².
+    #[getter]
+    fn gravity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.model.gravity().as_slice())
+    }
+
+    #[setter(gravity)]
+    fn set_gravity(&mut self, g: &Bound<'_, PyAny>) -> PyResult<()> {
+        let v = crate::convert::fixed(g, "gravity", &[3])?;
+        self.model.set_gravity(Vector3::from_column_slice(&v)).py()
+    }
+
+    /// Tool transform (tip link → tool frame), shape (4, 4).
+    #[getter]
+    fn tool<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let mut out = [0.0; 16];
+        write_pose(self.model.tool(), &mut out);
+        Ok(PyArray1::from_slice(py, &out).reshape([4, 4])?)
+    }
+
+    #[setter(tool)]
+    fn set_tool(&mut self, t: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.model.set_tool(spec::transform(t, "tool")?).py()
+    }
+
+    /// Warnings raised while loading (doubtful inertias …), as sentences.
+    #[getter]
+    fn diagnostics(&self) -> Vec<String> {
+        self.model
+            .diagnostics()
+            .iter()
+            .map(|d| d.message.clone())
+            .collect()
+    }
+
+    /// fk(q, frame=None, out=None) -> (4, 4) or (B, 4, 4)
+    ///
+    /// Pose of `frame` (default: the tool frame) in the base frame. `q`: (dof,) or (B, dof).
+    #[pyo3(signature = (q, frame=None, out=None))]
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let f = self.frame(frame)?;
+        self.per_row(py, q, None, &[4, 4], out, |model, ws, q, _, row| {
+            write_pose(&frame_placement(model, ws, q, f)?, row);
+            Ok(())
+        })
+    }
+
+    /// fk_all(q, out=None) -> (dof+1, 4, 4) or (B, dof+1, 4, 4)
+    ///
+    /// Poses of the base (index 0) and of every joint frame 1..dof in the base frame.
+    #[pyo3(signature = (q, out=None))]
+    fn fk_all<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let n = self.model.dof() + 1;
+        self.per_row(py, q, None, &[n, 4, 4], out, |model, ws, q, _, row| {
+            forward_kinematics(model, ws, q)?;
+            for (i, m) in ws.o_m_i.iter().enumerate() {
+                write_pose(m, &mut row[16 * i..16 * (i + 1)]);
+            }
+            Ok(())
+        })
+    }
+
+    /// jacobian(q, frame=None, reference="local_world_aligned", out=None) -> (6, dof) or (B, 6, dof)
+    ///
+    /// Rows `[vx, vy, vz, wx, wy, wz]`. "local_world_aligned": velocity of the frame origin
+    /// and angular velocity in base axes (the lecture's J); "local": the same in the frame's
+    /// axes; "world": spatial twist at the base origin (Pinocchio's WORLD).
+    #[pyo3(signature = (q, frame=None, reference="local_world_aligned", out=None))]
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        reference: &str,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let (f, r) = (self.frame(frame)?, self::reference(reference)?);
+        self.per_row(
+            py,
+            q,
+            None,
+            &[6, self.model.dof()],
+            out,
+            |model, ws, q, _, row| {
+                write_matrix(frame_jacobian(model, ws, q, f, r)?, row);
+                Ok(())
+            },
+        )
+    }
+
+    /// jacobian_dot(q, qd, frame=None, reference="local_world_aligned", out=None) -> (6, dof) or (B, 6, dof)
+    ///
+    /// Time derivative dJ/dt of `jacobian` along the velocity `qd` (same shape as `q`).
+    #[pyo3(signature = (q, qd, frame=None, reference="local_world_aligned", out=None))]
+    fn jacobian_dot<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        reference: &str,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let (f, r) = (self.frame(frame)?, self::reference(reference)?);
+        self.per_row(
+            py,
+            q,
+            Some(qd),
+            &[6, self.model.dof()],
+            out,
+            |model, ws, q, qd, row| {
+                write_matrix(frame_jacobian_time_variation(model, ws, q, qd, f, r)?, row);
+                Ok(())
+            },
+        )
+    }
+
+    /// analytic_jacobian(q, frame=None, out=None) -> (6, dof) or (B, 6, dof)
+    ///
+    /// Rows: position rates (base axes) and roll-pitch-yaw rates, R = Rz(yaw)·Ry(pitch)·Rx(roll).
+    /// Raises `SingularError` where cos(pitch) = 0.
+    #[pyo3(signature = (q, frame=None, out=None))]
+    fn analytic_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let f = self.frame(frame)?;
+        self.per_row(
+            py,
+            q,
+            None,
+            &[6, self.model.dof()],
+            out,
+            |model, ws, q, _, row| {
+                write_matrix(analytic_jacobian(model, ws, q, f)?, row);
+                Ok(())
+            },
+        )
+    }
+
+    /// neutral_configuration() -> (dof,): zeros, moved inside the limits where 0 is outside
+    /// (to the middle of a bounded range, or the nearest limit).
+    fn neutral_configuration<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(
+            py,
+            self.model.joints().iter().map(|j| {
+                let l = &j.limits;
+                if l.lower <= 0.0 && 0.0 <= l.upper {
+                    0.0
+                } else if l.is_bounded() {
+                    0.5 * (l.lower + l.upper)
+                } else {
+                    0.0f64.clamp(l.lower, l.upper)
+                }
+            }),
+        )
+    }
+
+    /// random_configuration(n=None, seed=None) -> (dof,) or (n, dof)
+    ///
+    /// Uniform within the position limits (unbounded joints in [-pi, pi]); `seed` as
+    /// numpy.random.default_rng.
+    #[pyo3(signature = (n=None, seed=None))]
+    fn random_configuration<'py>(
+        &self,
+        py: Python<'py>,
+        n: Option<usize>,
+        seed: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let pi = std::f64::consts::PI;
+        let (lo, hi): (Vec<f64>, Vec<f64>) = self
+            .model
+            .joints()
+            .iter()
+            .map(|j| {
+                (
+                    if j.limits.lower.is_finite() {
+                        j.limits.lower
+                    } else {
+                        -pi
+                    },
+                    if j.limits.upper.is_finite() {
+                        j.limits.upper
+                    } else {
+                        pi
+                    },
+                )
+            })
+            .unzip();
+        let rng = py
+            .import("numpy")?
+            .getattr("random")?
+            .call_method1("default_rng", (seed,))?;
+        let (lo, hi) = (PyArray1::from_vec(py, lo), PyArray1::from_vec(py, hi));
+        let size = match n {
+            Some(n) => PyTuple::new(py, [n, self.model.dof()])?.into_any(),
+            None => PyTuple::new(py, [self.model.dof()])?.into_any(),
+        };
+        rng.call_method1("uniform", (lo, hi, size))
+    }
+
+    /// within_limits(q) -> bool, or (B,) bool array: lower <= q <= upper for every joint.
+    fn within_limits<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let dof = self.model.dof();
+        let q = vectors(q, "q", dof)?;
+        let ok: Vec<bool> = q
+            .data()
+            .chunks(dof.max(1))
+            .map(|row| {
+                row.iter()
+                    .zip(self.model.joints())
+                    .all(|(x, j)| j.limits.lower <= *x && *x <= j.limits.upper)
+            })
+            .collect();
+        Ok(match q.batch {
+            None => pyo3::types::PyBool::new(py, ok[0]).to_owned().into_any(),
+            Some(_) => PyArray1::from_vec(py, ok).into_any(),
+        })
+    }
+
+    /// clamp(q) -> same shape as q: each joint clipped into its position limits.
+    fn clamp<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let dof = self.model.dof();
+        let q = vectors(q, "q", dof)?;
+        let out = output(py, None, &batched_shape(q.batch, &[dof]))?;
+        {
+            let mut w = writable(&out)?;
+            for (o, (x, i)) in w
+                .as_slice_mut()?
+                .iter_mut()
+                .zip(q.data().iter().zip((0..dof).cycle()))
+            {
+                let l = &self.model.joints()[i].limits;
+                *o = x.clamp(l.lower, l.upper);
+            }
+        }
+        Ok(out)
+    }
+}

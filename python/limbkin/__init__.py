@@ -1,0 +1,39 @@
+"""limbkin: kinematics, statics and dynamics of serial limbs.
+
+A fast Rust core (``limbkin._limbkin``) with a numpy API::
+
+    >>> import numpy as np, limbkin
+    >>> arm = limbkin.robots.planar_2r(1.0, 1.0)
+    >>> arm.fk(np.zeros(2))[:3, 3]
+    array([2., 0., 0.])
+
+Conventions: 6-vectors are ``[linear; angular]``; ``reference`` is ``"local"``,
+``"world"`` or ``"local_world_aligned"`` (Pinocchio's frames); continuous joints take one
+angle; every input ``q`` of shape ``(dof,)`` may also be a batch ``(B, dof)``.
+"""
+
+from limbkin._limbkin import (
+    ConvergenceError,
+    LimbkinError,
+    ModelError,
+    ModelWarning,
+    Robot,
+    SingularError,
+    UrdfError,
+    __version__,
+)
+from limbkin.builder import ChainBuilder
+from limbkin import robots
+
+__all__ = [
+    "ChainBuilder",
+    "ConvergenceError",
+    "LimbkinError",
+    "ModelError",
+    "ModelWarning",
+    "Robot",
+    "SingularError",
+    "UrdfError",
+    "__version__",
+    "robots",
+]
