@@ -71,6 +71,23 @@ fn rod(mass: f64, com: [f64; 3], diag: [f64; 3]) -> Inertia<f64> {
     )
 }
 
+/// Rows with plausible, asymmetric link inertias (for dynamics on kinematic-only tables).
+fn with_made_up_inertias<const N: usize>(rows: [DhJoint<f64>; N]) -> [DhJoint<f64>; N] {
+    let mut i = 0;
+    rows.map(|r| {
+        i += 1;
+        let k = i as f64;
+        let rpy = limbkin_core::spatial::rotation::rpy_to_matrix(0.3 * k, -0.2 * k, 0.1 * k);
+        let principal =
+            Matrix3::from_diagonal(&Vector3::new(0.02 + 0.01 * k, 0.03, 0.025 + 0.005 * k));
+        r.with_inertia(Inertia::new(
+            2.0 / k,
+            Vector3::new(0.01 * k, -0.02, 0.05),
+            rpy * principal * rpy.transpose(),
+        ))
+    })
+}
+
 /// PUMA 560, standard DH (Corke, Robotics Toolbox `mdl_puma560`), with its link inertias.
 pub fn puma560() -> Model<f64> {
     let lim = |lo: f64, hi: f64| JointLimits::position(lo.to_radians(), hi.to_radians());
@@ -107,6 +124,7 @@ pub fn stanford() -> Model<f64> {
         DhJoint::revolute(0.0, FRAC_PI_2, 0.0, 0.0),
         DhJoint::revolute(0.0, 0.0, 0.263, 0.0),
     ];
+    let rows = with_made_up_inertias(rows);
     let tool = limbkin_core::SE3::new(
         limbkin_core::spatial::rotation::rpy_to_matrix(0.1, 0.2, 0.3),
         Vector3::new(0.01, 0.02, 0.05),
@@ -116,13 +134,13 @@ pub fn stanford() -> Model<f64> {
 
 /// A modified-DH model with prismatic joints and a base transform (gantry + wrist).
 pub fn gantry() -> Model<f64> {
-    let rows = [
+    let rows = with_made_up_inertias([
         DhJoint::prismatic(0.0, 0.0, 0.3, 0.0).with_limits(JointLimits::position(0.0, 1.0)),
         DhJoint::revolute(0.1, -FRAC_PI_2, 0.0, 0.2),
         DhJoint::prismatic(0.2, FRAC_PI_2, 0.1, -0.4).with_limits(JointLimits::position(-0.5, 0.5)),
         DhJoint::revolute(0.05, FRAC_PI_2, 0.15, 0.0),
         DhJoint::revolute(0.0, -FRAC_PI_2, 0.0, 0.0),
-    ];
+    ]);
     let base = limbkin_core::SE3::new(
         limbkin_core::spatial::rotation::rpy_to_matrix(0.3, -0.2, 1.0),
         Vector3::new(0.5, -0.2, 0.1),

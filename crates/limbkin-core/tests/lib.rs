@@ -4,7 +4,9 @@ mod common;
 
 mod conventions;
 mod dh_vs_urdf;
+mod dynamics;
 mod finite_differences;
+mod lecture_dynamics;
 mod model_building;
 mod no_alloc;
 mod scalar_f32;

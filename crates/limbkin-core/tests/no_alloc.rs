@@ -2,6 +2,12 @@
 #![allow(unsafe_code)] // a global allocator is unsafe by nature
 
 use crate::common::{panda, Rng};
+use limbkin_core::algo::aba::{aba, minv};
+use limbkin_core::algo::cholesky::minv_cholesky;
+use limbkin_core::algo::coriolis::{coriolis_matrix, lagrange_torques};
+use limbkin_core::algo::crba::crba;
+use limbkin_core::algo::energy::{kinetic_energy, kinetic_energy_per_body, potential_energy};
+use limbkin_core::algo::external::ExternalWrench;
 use limbkin_core::algo::jacobian::{
     analytic_jacobian, frame_jacobian, frame_jacobian_time_variation, frame_velocity,
     joint_jacobians,
@@ -9,7 +15,12 @@ use limbkin_core::algo::jacobian::{
 use limbkin_core::algo::kinematics::{
     forward_kinematics, forward_kinematics_all_frames, frame_placement, update_frame_placements,
 };
-use limbkin_core::{Reference, Workspace};
+use limbkin_core::algo::passive::passive_torques;
+use limbkin_core::algo::rnea::{
+    gravity_torques, joint_reaction_wrenches, nonlinear_effects, rnea, static_torques,
+};
+use limbkin_core::algo::simulate::{simulate, Integrator, Trajectory};
+use limbkin_core::{Force, Reference, Workspace};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -64,6 +75,15 @@ fn no_algorithm_allocates_on_a_seven_joint_model() {
     let mut rng = Rng::new(5);
     let (q, qd) = (rng.configuration(&model), rng.vector(7, 1.0));
     let frame = model.frame_id("panda_link4").unwrap();
+    const STEPS: usize = 20;
+    let (mut wrenches, mut per_body) = (vec![Force::zero(); 7], vec![0.0; 7]);
+    let (mut t, mut tq, mut tqd, mut tqdd, mut ttau) = (
+        vec![0.0; STEPS + 1],
+        vec![0.0; 7 * (STEPS + 1)],
+        vec![0.0; 7 * (STEPS + 1)],
+        vec![0.0; 7 * (STEPS + 1)],
+        vec![0.0; 7 * (STEPS + 1)],
+    );
     let count = allocations_in(|| {
         for _ in 0..10 {
             forward_kinematics(&model, &mut ws, &q).unwrap();
@@ -82,9 +102,56 @@ fn no_algorithm_allocates_on_a_seven_joint_model() {
                 frame_velocity(&model, &mut ws, &q, &qd, frame, r).unwrap();
             }
             analytic_jacobian(&model, &mut ws, &q, model.tip()).unwrap();
+            let f = [ExternalWrench::new(
+                model.tip(),
+                Force::new(qd_vec3(&qd), qd_vec3(&q)),
+                Reference::LocalWorldAligned,
+            )];
+            rnea(&model, &mut ws, &q, &qd, &qd, &f).unwrap();
+            gravity_torques(&model, &mut ws, &q).unwrap();
+            nonlinear_effects(&model, &mut ws, &q, &qd).unwrap();
+            static_torques(&model, &mut ws, &q, &f).unwrap();
+            joint_reaction_wrenches(&model, &ws, Reference::World, &mut wrenches).unwrap();
+            crba(&model, &mut ws, &q).unwrap();
+            minv(&model, &mut ws, &q).unwrap();
+            minv_cholesky(&model, &mut ws, &q).unwrap();
+            coriolis_matrix(&model, &mut ws, &q, &qd).unwrap();
+            lagrange_torques(&model, &mut ws, &q, &qd, &qd).unwrap();
+            aba(&model, &mut ws, &q, &qd, &qd, &f).unwrap();
+            kinetic_energy(&model, &mut ws, &q, &qd).unwrap();
+            kinetic_energy_per_body(&model, &mut ws, &q, &qd, &mut per_body).unwrap();
+            potential_energy(&model, &mut ws, &q).unwrap();
+            passive_torques(&model, &q, &qd, &mut per_body).unwrap();
+            let out = Trajectory {
+                t: &mut t,
+                q: &mut tq,
+                qd: &mut tqd,
+                qdd: &mut tqdd,
+                tau: &mut ttau,
+            };
+            let zero = |_: f64, _: &[f64], _: &[f64], tau: &mut [f64]| {
+                tau.fill(0.0);
+                Ok(())
+            };
+            simulate(
+                &model,
+                &mut ws,
+                &q,
+                &qd,
+                1e-3,
+                STEPS,
+                Integrator::Rk4,
+                zero,
+                out,
+            )
+            .unwrap();
             // error paths with a fixed message do not allocate either
             assert!(forward_kinematics(&model, &mut ws, &q[..3]).is_err());
         }
     });
     assert_eq!(count, 0, "algorithms allocated {count} times");
+}
+
+fn qd_vec3(x: &[f64]) -> nalgebra::Vector3<f64> {
+    nalgebra::Vector3::new(x[0], x[1], x[2])
 }

@@ -1,4 +1,13 @@
 //! The algorithms: free functions of `(&Model, &mut Workspace, inputs)`.
 
+pub mod aba;
+pub mod cholesky;
+pub mod coriolis;
+pub mod crba;
+pub mod energy;
+pub mod external;
 pub mod jacobian;
 pub mod kinematics;
+pub mod passive;
+pub mod rnea;
+pub mod simulate;

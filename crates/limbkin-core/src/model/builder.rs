@@ -139,6 +139,29 @@ impl<T: Real> ChainBuilder<T> {
         self
     }
 
+    /// Sets the armature (rotor inertia) of the last joint.
+    pub fn armature(mut self, armature: T) -> Self {
+        match self.joints.last_mut() {
+            Some(j) => j.armature = armature,
+            None => self
+                .misuse
+                .push("armature() called before any joint".into()),
+        }
+        self
+    }
+
+    /// Sets a spring on the last joint: passive torque `-stiffness (q - rest_position)`.
+    pub fn spring(mut self, stiffness: T, rest_position: T) -> Self {
+        match self.joints.last_mut() {
+            Some(j) => {
+                j.stiffness = stiffness;
+                j.rest_position = rest_position;
+            }
+            None => self.misuse.push("spring() called before any joint".into()),
+        }
+        self
+    }
+
     /// Adds the inertia of body `link` (expressed in the last joint's frame) to the
     /// last joint. Before any joint, the body belongs to the fixed base and is ignored.
     pub fn body(mut self, link: &str, inertia: Inertia<T>) -> Self {
@@ -232,7 +255,18 @@ impl<T: Real> ChainBuilder<T> {
                 )));
             }
             check_limits(&j.name, &j.limits)?;
-            for (what, v) in [("damping", j.damping), ("friction", j.friction)] {
+            if !j.rest_position.is_finite() {
+                return Err(Error::InvalidModel(format!(
+                    "joint {:?}: rest position must be finite",
+                    j.name
+                )));
+            }
+            for (what, v) in [
+                ("damping", j.damping),
+                ("friction", j.friction),
+                ("armature", j.armature),
+                ("stiffness", j.stiffness),
+            ] {
                 if !v.is_finite() || v < T::zero() {
                     return Err(Error::InvalidModel(format!(
                         "joint {:?}: {what} must be finite and >= 0",

@@ -53,6 +53,12 @@ pub struct Joint<T: Real> {
     pub damping: T,
     /// Coulomb friction (N·m or N), from URDF `<dynamics friction>`.
     pub friction: T,
+    /// Rotor inertia reflected to the joint (armature), added to `M_ii` (kg·m² or kg).
+    pub armature: T,
+    /// Joint spring stiffness `k` (N·m/rad or N/m): passive torque `-k (q - rest_position)`.
+    pub stiffness: T,
+    /// Rest position of the joint spring.
+    pub rest_position: T,
     pub(crate) axis_kind: AxisKind,
     /// `±1`: the sign of the coordinate axis for the fast paths.
     pub(crate) axis_sign: T,
@@ -78,6 +84,9 @@ impl<T: Real> Joint<T> {
             inertia: Inertia::zero(),
             damping: T::zero(),
             friction: T::zero(),
+            armature: T::zero(),
+            stiffness: T::zero(),
+            rest_position: T::zero(),
             axis_kind,
             axis_sign,
         }

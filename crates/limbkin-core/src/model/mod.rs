@@ -202,6 +202,9 @@ impl<T: Real> Model<T> {
                     };
                     out.damping = c(j.damping);
                     out.friction = c(j.friction);
+                    out.armature = c(j.armature);
+                    out.stiffness = c(j.stiffness);
+                    out.rest_position = c(j.rest_position);
                     out
                 })
                 .collect(),

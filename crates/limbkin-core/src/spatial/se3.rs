@@ -201,6 +201,17 @@ impl<T: Real> SE3<T> {
         x
     }
 
+    /// The 6×6 wrench transform `[[R, 0], [[p]× R, R]]` (the inverse transpose of
+    /// [`action_matrix`](Self::action_matrix)); moves articulated inertias: `I_a = X* I_b X*ᵀ`.
+    pub fn force_action_matrix(&self) -> Matrix6<T> {
+        let mut x = Matrix6::zeros();
+        let px_r = crate::spatial::rotation::skew(&self.translation) * self.rotation;
+        x.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rotation);
+        x.fixed_view_mut::<3, 3>(3, 0).copy_from(&px_r);
+        x.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.rotation);
+        x
+    }
+
     /// True when every entry is finite.
     pub fn is_finite(&self) -> bool {
         self.rotation

@@ -1,0 +1,81 @@
+//! `M⁻¹` through an in-place Cholesky factorization of `M` (the cross-check of the
+//! ABA-based [`minv`](super::aba::minv)); no allocation.
+
+use super::crba::crba_unchecked;
+use crate::error::{check_vector, Error, Result};
+use crate::model::Model;
+use crate::workspace::Workspace;
+use crate::Real;
+use nalgebra::DMatrix;
+
+/// `A = L Lᵀ` in place (lower triangle); errors if `A` is not positive definite.
+fn cholesky_in_place<T: Real>(a: &mut DMatrix<T>) -> Result<()> {
+    let n = a.nrows();
+    for j in 0..n {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= a[(j, k)] * a[(j, k)];
+        }
+        if d <= T::zero() {
+            return Err(Error::Singular(
+                "the mass matrix is not positive definite (a body without inertia?)",
+            ));
+        }
+        let l = d.sqrt();
+        a[(j, j)] = l;
+        for i in j + 1..n {
+            let mut s = a[(i, j)];
+            for k in 0..j {
+                s -= a[(i, k)] * a[(j, k)];
+            }
+            a[(i, j)] = s / l;
+        }
+    }
+    Ok(())
+}
+
+/// `L⁻¹` in place (lower triangle), columns in increasing order.
+fn invert_lower_in_place<T: Real>(l: &mut DMatrix<T>) {
+    let n = l.nrows();
+    for j in 0..n {
+        l[(j, j)] = T::one() / l[(j, j)];
+        for i in j + 1..n {
+            let mut s = T::zero();
+            for k in j..i {
+                s += l[(i, k)] * l[(k, j)];
+            }
+            l[(i, j)] = -s / l[(i, i)];
+        }
+    }
+}
+
+/// `M(q)⁻¹ = L⁻ᵀ L⁻¹` from CRBA and Cholesky. Writes `ws.minv` (and `ws.mass_matrix`).
+pub fn minv_cholesky<'w, T: Real>(
+    model: &Model<T>,
+    ws: &'w mut Workspace<T>,
+    q: &[T],
+) -> Result<&'w DMatrix<T>> {
+    check_vector("q", q, model.dof())?;
+    crba_unchecked(model, ws, q);
+    let n = model.dof();
+    ws.minv.copy_from(&ws.mass_matrix);
+    cholesky_in_place(&mut ws.minv)?;
+    invert_lower_in_place(&mut ws.minv);
+    // (L⁻ᵀ L⁻¹)_ij = Σ_{k ≥ j} Linv_ki Linv_kj for i ≤ j, into the upper triangle;
+    // column by column with the diagonal last, so no entry is read after it is overwritten
+    for j in 0..n {
+        for i in 0..=j {
+            let mut s = T::zero();
+            for k in j..n {
+                s += ws.minv[(k, i)] * ws.minv[(k, j)];
+            }
+            ws.minv[(i, j)] = s;
+        }
+    }
+    for j in 0..n {
+        for i in j + 1..n {
+            ws.minv[(i, j)] = ws.minv[(j, i)];
+        }
+    }
+    Ok(&ws.minv)
+}

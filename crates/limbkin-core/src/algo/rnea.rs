@@ -1,0 +1,173 @@
+//! Recursive Newton–Euler inverse dynamics, τ = ID(q, q̇, q̈, f_ext).
+//!
+//! Featherstone 2008, Table 5.1 (spatial_v2 `ID.m`), in body frames:
+//! ```text
+//! a_0 = -g
+//! for i = 1..n:   X_i = li_m_i(q_i)
+//!                 v_i = X_i⁻¹ v_{i-1} + S_i q̇_i
+//!                 a_i = X_i⁻¹ a_{i-1} + S_i q̈_i + v_i × S_i q̇_i
+//!                 f_i = I_i a_i + v_i ×* I_i v_i - f_ext_i
+//! for i = n..1:   τ_i = S_iᵀ f_i (+ armature_i q̈_i)
+//!                 f_{i-1} += X_i f_i
+//! ```
+//! Newton's and Euler's laws per body (lecture notes, "Newton's Second Law of Motion").
+
+use super::external::{gather_external, ExternalWrench};
+use super::kinematics::forward_kinematics_unchecked;
+use crate::error::{check_vector, Result};
+use crate::model::{Model, Reference};
+use crate::spatial::{force::Force, motion::Motion};
+use crate::workspace::Workspace;
+use crate::Real;
+use nalgebra::DVector;
+
+/// The recursion; `qd`/`qdd` of `None` mean zero (skips work). Fills `ws.v`, `ws.a`, `ws.f`, `ws.tau`.
+pub(crate) fn rnea_unchecked<T: Real>(
+    model: &Model<T>,
+    ws: &mut Workspace<T>,
+    q: &[T],
+    qd: Option<&[T]>,
+    qdd: Option<&[T]>,
+    f_ext: &[ExternalWrench<T>],
+) -> Result<()> {
+    forward_kinematics_unchecked(model, ws, q);
+    gather_external(model, ws, f_ext)?;
+    ws.v[0] = Motion::zero();
+    ws.a[0] = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
+    for (k, joint) in model.joints().iter().enumerate() {
+        let i = k + 1;
+        let x = &ws.li_m_i[i];
+        let s = joint.motion_subspace();
+        let mut v = x.act_inv_motion(&ws.v[i - 1]);
+        let mut a = x.act_inv_motion(&ws.a[i - 1]);
+        if let Some(qd) = qd {
+            let vj = s.scale(qd[k]);
+            v += vj;
+            a += v.cross_motion(&vj);
+        }
+        if let Some(qdd) = qdd {
+            a += s.scale(qdd[k]);
+        }
+        let inertia = &joint.inertia;
+        ws.f[i] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v)) - ws.f_ext[i];
+        ws.v[i] = v;
+        ws.a[i] = a;
+    }
+    ws.f[0] = Force::zero();
+    for (k, joint) in model.joints().iter().enumerate().rev() {
+        let i = k + 1;
+        let mut tau = joint.motion_subspace().dot(&ws.f[i]);
+        if let Some(qdd) = qdd {
+            tau += joint.armature * qdd[k];
+        }
+        ws.tau[k] = tau;
+        let f_parent = ws.li_m_i[i].act_force(&ws.f[i]);
+        ws.f[i - 1] += f_parent;
+    }
+    Ok(())
+}
+
+/// Inverse dynamics `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) - Σ Jᵀ f_ext` (plus armature · q̈).
+/// Writes `ws.tau` and returns it; `ws.f` then holds the joint reaction wrenches.
+///
+/// # Example: a point mass on a 1 m horizontal arm needs m·g·l to hold
+/// ```
+/// use limbkin_core::{ChainBuilder, Inertia, JointKind, SE3, Workspace, algo::rnea::rnea};
+/// use nalgebra::Vector3;
+/// let model = ChainBuilder::<f64>::new()
+///     .joint("shoulder", JointKind::Revolute, SE3::identity(), Vector3::y())
+///     .body("hand", Inertia::point_mass(2.0, Vector3::new(1.0, 0.0, 0.0)))
+///     .build().unwrap();
+/// let mut ws = Workspace::new(&model);
+/// let tau = rnea(&model, &mut ws, &[0.0], &[0.0], &[0.0], &[]).unwrap();
+/// // gravity's moment about +y is r × F = x × (-m g z) = +m g l y: holding it takes -m g l
+/// assert!((tau[0] + 2.0 * 9.81).abs() < 1e-12);
+/// ```
+#[doc(alias = "ID")]
+pub fn rnea<'w, T: Real>(
+    model: &Model<T>,
+    ws: &'w mut Workspace<T>,
+    q: &[T],
+    qd: &[T],
+    qdd: &[T],
+    f_ext: &[ExternalWrench<T>],
+) -> Result<&'w DVector<T>> {
+    let n = model.dof();
+    check_vector("q", q, n)?;
+    check_vector("qd", qd, n)?;
+    check_vector("qdd", qdd, n)?;
+    rnea_unchecked(model, ws, q, Some(qd), Some(qdd), f_ext)?;
+    Ok(&ws.tau)
+}
+
+/// Generalized gravity `g(q) = ID(q, 0, 0)` (Pinocchio's `computeGeneralizedGravity`).
+#[doc(alias = "computeGeneralizedGravity")]
+pub fn gravity_torques<'w, T: Real>(
+    model: &Model<T>,
+    ws: &'w mut Workspace<T>,
+    q: &[T],
+) -> Result<&'w DVector<T>> {
+    check_vector("q", q, model.dof())?;
+    rnea_unchecked(model, ws, q, None, None, &[])?;
+    Ok(&ws.tau)
+}
+
+/// Nonlinear effects `h(q, q̇) = C(q, q̇) q̇ + g(q) = ID(q, q̇, 0)` (Pinocchio's `nonLinearEffects`).
+#[doc(alias = "nonLinearEffects")]
+pub fn nonlinear_effects<'w, T: Real>(
+    model: &Model<T>,
+    ws: &'w mut Workspace<T>,
+    q: &[T],
+    qd: &[T],
+) -> Result<&'w DVector<T>> {
+    check_vector("q", q, model.dof())?;
+    check_vector("qd", qd, model.dof())?;
+    rnea_unchecked(model, ws, q, Some(qd), None, &[])?;
+    Ok(&ws.tau)
+}
+
+/// Static torques `τ = g(q) - Σ J_fᵀ f_ext`: what holds the arm still against gravity and
+/// the external wrenches (Pinocchio's `computeStaticTorque`; lecture: τ = Jᵀ f).
+#[doc(alias = "computeStaticTorque")]
+pub fn static_torques<'w, T: Real>(
+    model: &Model<T>,
+    ws: &'w mut Workspace<T>,
+    q: &[T],
+    f_ext: &[ExternalWrench<T>],
+) -> Result<&'w DVector<T>> {
+    check_vector("q", q, model.dof())?;
+    rnea_unchecked(model, ws, q, None, None, f_ext)?;
+    Ok(&ws.tau)
+}
+
+/// The wrench each joint transmits from its parent body to its child body (joint reaction
+/// force and moment, what biomechanics calls joint reaction forces), after [`rnea`] (or
+/// any function of this file), written to `out[k]` for joint `k + 1`:
+/// - [`Reference::Local`]: in the joint frame, moment about the joint origin (`data.f`);
+/// - [`Reference::LocalWorldAligned`]: base axes, moment about the joint origin;
+/// - [`Reference::World`]: base axes, moment about the base origin.
+pub fn joint_reaction_wrenches<T: Real>(
+    model: &Model<T>,
+    ws: &Workspace<T>,
+    reference: Reference,
+    out: &mut [Force<T>],
+) -> Result<()> {
+    if out.len() != model.dof() {
+        return Err(crate::Error::DimensionMismatch {
+            argument: "out",
+            expected: model.dof(),
+            got: out.len(),
+        });
+    }
+    for (k, o) in out.iter_mut().enumerate() {
+        let (f, m) = (&ws.f[k + 1], &ws.o_m_i[k + 1]);
+        *o = match reference {
+            Reference::Local => *f,
+            Reference::LocalWorldAligned => {
+                Force::new(m.rotation * f.linear, m.rotation * f.angular)
+            }
+            Reference::World => m.act_force(f),
+        };
+    }
+    Ok(())
+}
