@@ -67,10 +67,17 @@ class ChainBuilder:
         effort: Optional[float] = None,
         damping: Optional[float] = None,
         friction: Optional[float] = None,
+        armature: Optional[float] = None,
+        stiffness: Optional[float] = None,
+        rest_position: Optional[float] = None,
     ) -> "ChainBuilder":
-        """A revolute joint about ``axis``; without limits it is continuous (one angle)."""
+        """A revolute joint about ``axis``; without limits it is continuous (one angle).
+
+        ``damping`` (viscous), ``friction`` (Coulomb), ``armature`` (rotor inertia) and a spring
+        (``stiffness``, ``rest_position``) act in forward dynamics and simulation."""
         return self._joint("revolute", name, origin, axis, lower=lower, upper=upper, velocity=velocity,
-                           effort=effort, damping=damping, friction=friction)
+                           effort=effort, damping=damping, friction=friction, armature=armature,
+                           stiffness=stiffness, rest_position=rest_position)
 
     def prismatic(
         self,
@@ -83,10 +90,14 @@ class ChainBuilder:
         effort: Optional[float] = None,
         damping: Optional[float] = None,
         friction: Optional[float] = None,
+        armature: Optional[float] = None,
+        stiffness: Optional[float] = None,
+        rest_position: Optional[float] = None,
     ) -> "ChainBuilder":
-        """A prismatic joint along ``axis``."""
+        """A prismatic joint along ``axis`` (passive properties as for :meth:`revolute`)."""
         return self._joint("prismatic", name, origin, axis, lower=lower, upper=upper, velocity=velocity,
-                           effort=effort, damping=damping, friction=friction)
+                           effort=effort, damping=damping, friction=friction, armature=armature,
+                           stiffness=stiffness, rest_position=rest_position)
 
     def body(self, name: str, mass: float, com: ArrayLike = (0.0, 0.0, 0.0),
              inertia: Optional[ArrayLike] = None) -> "ChainBuilder":

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import math
+import warnings
 
-from limbkin._limbkin import Robot
+from limbkin._limbkin import ModelWarning, Robot
 from limbkin.builder import ChainBuilder
 
 
@@ -46,7 +47,11 @@ def puma560() -> Robot:
         dict(type="R", a=0.0, alpha=0.0, d=0.0, lower=d(-266), upper=d(266), mass=0.09,
              com=[0, 0, 0.032], inertia=[[0.00015, 0, 0], [0, 0.00015, 0], [0, 0, 0.00004]]),
     ]
-    return Robot.from_dh(rows)
+    # Corke's link-3 inertia breaks the triangle inequality (as published); the diagnostic is
+    # kept in robot.diagnostics but not raised as a warning for this built-in model
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ModelWarning)
+        return Robot.from_dh(rows)
 
 
 def stanford() -> Robot:

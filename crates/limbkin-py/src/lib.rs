@@ -3,8 +3,10 @@
 
 mod batch;
 mod convert;
+mod dynamics;
 mod errors;
 mod robot;
+mod simulate;
 mod spec;
 
 use pyo3::prelude::*;

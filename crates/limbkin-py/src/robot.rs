@@ -4,6 +4,7 @@ use crate::batch::{run, WorkspacePool};
 use crate::convert::{batched_shape, output, vectors, vectors_like, writable};
 use crate::errors::{IntoPy, ModelWarning};
 use crate::spec;
+use limbkin_core::algo::external::ExternalWrench;
 use limbkin_core::algo::jacobian::{
     analytic_jacobian, frame_jacobian, frame_jacobian_time_variation,
 };
@@ -26,10 +27,10 @@ use std::path::PathBuf;
 #[pyclass(module = "limbkin._limbkin", name = "Robot")]
 pub struct Robot {
     pub(crate) model: Model<f64>,
-    pool: WorkspacePool,
+    pub(crate) pool: WorkspacePool,
 }
 
-fn reference(s: &str) -> PyResult<Reference> {
+pub(crate) fn reference(s: &str) -> PyResult<Reference> {
     match s.to_ascii_lowercase().as_str() {
         "local" => Ok(Reference::Local),
         "world" => Ok(Reference::World),
@@ -50,7 +51,7 @@ fn write_pose(m: &SE3<f64>, out: &mut [f64]) {
     out[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
 }
 
-fn write_matrix(j: &Matrix6xX<f64>, out: &mut [f64]) {
+pub(crate) fn write_matrix(j: &Matrix6xX<f64>, out: &mut [f64]) {
     let n = j.ncols();
     for c in 0..n {
         for r in 0..6 {
@@ -72,7 +73,7 @@ impl Robot {
         })
     }
 
-    fn frame(&self, frame: Option<&str>) -> PyResult<FrameId> {
+    pub(crate) fn frame(&self, frame: Option<&str>) -> PyResult<FrameId> {
         match frame {
             None => Ok(self.model.tip()),
             Some(name) => self
@@ -82,37 +83,42 @@ impl Robot {
         }
     }
 
-    /// Runs `f` on each row of `q` into an output of per-row shape `item`.
-    fn per_row<'py, F>(
+    /// Runs `f` on each row of `q` (and of the `extras`, which must have `q`'s shape) into an
+    /// output of per-row shape `item`; `f_ext` rows go with the state rows.
+    pub(crate) fn per_row<'py, F>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
-        qd: Option<&Bound<'py, PyAny>>,
+        extras: &[(&Bound<'py, PyAny>, &'static str)],
+        f_ext: Option<&Wrenches>,
         item: &[usize],
         out: Option<&Bound<'py, PyAny>>,
         f: F,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>>
     where
-        F: Fn(
-                &Model<f64>,
-                &mut Workspace<f64>,
-                &[f64],
-                &[f64],
-                &mut [f64],
-            ) -> limbkin_core::Result<()>
+        F: Fn(&Model<f64>, &mut Workspace<f64>, &Row<'_>, &mut [f64]) -> limbkin_core::Result<()>
             + Sync,
     {
         let dof = self.model.dof();
         let q = vectors(q, "q", dof)?;
-        let qd = qd
-            .map(|v| vectors_like(v, "qd", dof, &q, "q"))
-            .transpose()?;
+        let extras: Vec<_> = extras
+            .iter()
+            .map(|(v, name)| vectors_like(v, name, dof, &q, "q"))
+            .collect::<PyResult<_>>()?;
+        let wrenches = match f_ext {
+            Some(w) => w.rows(q.batch)?,
+            None => Vec::new(),
+        };
+        let per_row_wrenches = f_ext.map_or(0, |w| w.len());
         let result = output(py, out, &batched_shape(q.batch, item))?;
         {
             let mut w = writable(&result)?;
             let data = w.as_slice_mut()?;
             let stride: usize = item.iter().product();
-            let (qs, qds) = (q.data(), qd.as_ref().map(|v| v.data()));
+            let qs = q.data();
+            let xs: Vec<&[f64]> = extras.iter().map(|e| e.data()).collect();
+            let pick =
+                |k: usize, i: usize| xs.get(k).map_or(&[][..], |x| &x[i * dof..(i + 1) * dof]);
             run(
                 py,
                 &self.model,
@@ -120,15 +126,95 @@ impl Robot {
                 q.rows(),
                 data,
                 stride,
-                |model, ws, i, row| {
-                    let qi = &qs[i * dof..(i + 1) * dof];
-                    let qdi = qds.map(|v| &v[i * dof..(i + 1) * dof]).unwrap_or(&[]);
-                    f(model, ws, qi, qdi, row)
+                |model, ws, i, out_row| {
+                    let row = Row {
+                        q: &qs[i * dof..(i + 1) * dof],
+                        a: pick(0, i),
+                        b: pick(1, i),
+                        f_ext: &wrenches[i * per_row_wrenches..(i + 1) * per_row_wrenches],
+                    };
+                    f(model, ws, &row, out_row)
                 },
             )
             .py()?;
         }
         Ok(result)
+    }
+
+    /// Parses `f_ext` (a dict frame name → wrench `[fx fy fz nx ny nz]`, shape (6,) or (B, 6)).
+    pub(crate) fn wrenches(
+        &self,
+        f_ext: Option<&Bound<'_, PyAny>>,
+        reference_name: &str,
+    ) -> PyResult<Option<Wrenches>> {
+        let Some(f_ext) = f_ext.filter(|f| !f.is_none()) else {
+            return Ok(None);
+        };
+        let r = reference(reference_name)?;
+        let dict = f_ext.cast::<pyo3::types::PyDict>().map_err(|_| {
+            pyo3::exceptions::PyTypeError::new_err(
+                "f_ext: expected a dict {frame name: wrench (6,) or (B, 6)}",
+            )
+        })?;
+        let mut items = Vec::new();
+        for (k, v) in dict.iter() {
+            let name: String = k.extract().map_err(|_| {
+                pyo3::exceptions::PyTypeError::new_err("f_ext: keys must be frame names")
+            })?;
+            let frame = self.frame(Some(&name))?;
+            let w = vectors(&v, "f_ext wrench", 6)?;
+            items.push((frame, w.data().to_vec(), w.batch));
+        }
+        Ok(Some(Wrenches {
+            items,
+            reference: r,
+        }))
+    }
+}
+
+/// One state row handed to an algorithm: `q` and up to two more vectors (`qd`, `qdd`/`tau`).
+pub(crate) struct Row<'a> {
+    pub q: &'a [f64],
+    pub a: &'a [f64],
+    pub b: &'a [f64],
+    pub f_ext: &'a [ExternalWrench<f64>],
+}
+
+/// External wrenches given per frame, single or batched.
+pub(crate) struct Wrenches {
+    items: Vec<(FrameId, Vec<f64>, Option<usize>)>,
+    reference: Reference,
+}
+
+impl Wrenches {
+    fn len(&self) -> usize {
+        self.items.len()
+    }
+
+    /// All rows' wrenches, row-major (built once, so no row allocates).
+    fn rows(&self, batch: Option<usize>) -> PyResult<Vec<ExternalWrench<f64>>> {
+        let rows = batch.unwrap_or(1);
+        let mut out = Vec::with_capacity(rows * self.items.len());
+        for i in 0..rows {
+            for (frame, data, b) in &self.items {
+                let at = match (b, batch) {
+                    (None, _) => 0,
+                    (Some(nb), Some(nq)) if *nb == nq => 6 * i,
+                    (Some(nb), _) => {
+                        return Err(PyValueError::new_err(format!(
+                            "f_ext wrench: a batch of {nb} wrenches needs q of shape ({nb}, dof)"
+                        )))
+                    }
+                };
+                let v = nalgebra::Vector6::from_column_slice(&data[at..at + 6]);
+                out.push(ExternalWrench::new(
+                    *frame,
+                    limbkin_core::Force::from_vector(&v),
+                    self.reference,
+                ));
+            }
+        }
+        Ok(out)
     }
 }
 
@@ -340,7 +426,7 @@ impl Robot {
     fn tool<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let mut out = [0.0; 16];
         write_pose(self.model.tool(), &mut out);
-        Ok(PyArray1::from_slice(py, &out).reshape([4, 4])?)
+        PyArray1::from_slice(py, &out).reshape([4, 4])
     }
 
     #[setter(tool)]
@@ -370,8 +456,8 @@ impl Robot {
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let f = self.frame(frame)?;
-        self.per_row(py, q, None, &[4, 4], out, |model, ws, q, _, row| {
-            write_pose(&frame_placement(model, ws, q, f)?, row);
+        self.per_row(py, q, &[], None, &[4, 4], out, |model, ws, r, row| {
+            write_pose(&frame_placement(model, ws, r.q, f)?, row);
             Ok(())
         })
     }
@@ -387,8 +473,8 @@ impl Robot {
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.model.dof() + 1;
-        self.per_row(py, q, None, &[n, 4, 4], out, |model, ws, q, _, row| {
-            forward_kinematics(model, ws, q)?;
+        self.per_row(py, q, &[], None, &[n, 4, 4], out, |model, ws, r, row| {
+            forward_kinematics(model, ws, r.q)?;
             for (i, m) in ws.o_m_i.iter().enumerate() {
                 write_pose(m, &mut row[16 * i..16 * (i + 1)]);
             }
@@ -414,11 +500,12 @@ impl Robot {
         self.per_row(
             py,
             q,
+            &[],
             None,
             &[6, self.model.dof()],
             out,
-            |model, ws, q, _, row| {
-                write_matrix(frame_jacobian(model, ws, q, f, r)?, row);
+            |model, ws, x, row| {
+                write_matrix(frame_jacobian(model, ws, x.q, f, r)?, row);
                 Ok(())
             },
         )
@@ -441,11 +528,15 @@ impl Robot {
         self.per_row(
             py,
             q,
-            Some(qd),
+            &[(qd, "qd")],
+            None,
             &[6, self.model.dof()],
             out,
-            |model, ws, q, qd, row| {
-                write_matrix(frame_jacobian_time_variation(model, ws, q, qd, f, r)?, row);
+            |model, ws, x, row| {
+                write_matrix(
+                    frame_jacobian_time_variation(model, ws, x.q, x.a, f, r)?,
+                    row,
+                );
                 Ok(())
             },
         )
@@ -467,11 +558,12 @@ impl Robot {
         self.per_row(
             py,
             q,
+            &[],
             None,
             &[6, self.model.dof()],
             out,
-            |model, ws, q, _, row| {
-                write_matrix(analytic_jacobian(model, ws, q, f)?, row);
+            |model, ws, x, row| {
+                write_matrix(analytic_jacobian(model, ws, x.q, f)?, row);
                 Ok(())
             },
         )

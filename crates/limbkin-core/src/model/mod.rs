@@ -31,6 +31,21 @@ pub enum Reference {
     LocalWorldAligned,
 }
 
+/// Passive properties of one joint (see [`Joint`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointDynamics<T: Real> {
+    /// Viscous damping.
+    pub damping: T,
+    /// Coulomb friction.
+    pub friction: T,
+    /// Armature (rotor inertia).
+    pub armature: T,
+    /// Spring stiffness.
+    pub stiffness: T,
+    /// Spring rest position.
+    pub rest_position: T,
+}
+
 /// A serial chain base → tip: movable joints `1..=dof`, the inertia each carries, named
 /// frames, the tool, gravity, and the diagnostics raised while building it.
 ///
@@ -163,6 +178,57 @@ impl<T: Real> Model<T> {
     /// Warnings raised while building the model (doubtful inertias, …).
     pub fn diagnostics(&self) -> &[Diagnostic] {
         &self.diagnostics
+    }
+
+    /// The passive properties of joint `k` (0-based).
+    pub fn joint_dynamics(&self, k: usize) -> JointDynamics<T> {
+        let j = &self.joints[k];
+        JointDynamics {
+            damping: j.damping,
+            friction: j.friction,
+            armature: j.armature,
+            stiffness: j.stiffness,
+            rest_position: j.rest_position,
+        }
+    }
+
+    /// Sets the passive properties of joint `k` (0-based); each must be finite and
+    /// (except the rest position) non-negative. Buffer sizes do not change.
+    pub fn set_joint_dynamics(&mut self, k: usize, d: JointDynamics<T>) -> Result<()> {
+        let name = match self.joints.get(k) {
+            Some(j) => j.name.clone(),
+            None => {
+                return Err(Error::DimensionMismatch {
+                    argument: "joint index",
+                    expected: self.dof(),
+                    got: k,
+                })
+            }
+        };
+        for (what, v) in [
+            ("damping", d.damping),
+            ("friction", d.friction),
+            ("armature", d.armature),
+            ("stiffness", d.stiffness),
+        ] {
+            if !v.is_finite() || v < T::zero() {
+                return Err(Error::InvalidModel(alloc::format!(
+                    "joint {name:?}: {what} must be finite and >= 0"
+                )));
+            }
+        }
+        if !d.rest_position.is_finite() {
+            return Err(Error::InvalidModel(alloc::format!(
+                "joint {name:?}: rest position must be finite"
+            )));
+        }
+        let j = &mut self.joints[k];
+        j.damping = d.damping;
+        j.friction = d.friction;
+        j.armature = d.armature;
+        j.stiffness = d.stiffness;
+        j.rest_position = d.rest_position;
+        Ok(())
     }
 
     /// Total mass carried by the movable joints.

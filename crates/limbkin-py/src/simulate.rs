@@ -1,0 +1,205 @@
+//! `Robot.simulate`: time integration with zero, constant, callable or built-in torques.
+
+use crate::convert::{fixed, vectors};
+use crate::errors::IntoPy;
+use crate::robot::Robot;
+use limbkin_core::algo::simulate::{
+    simulate, ComputedTorque, Integrator, PdController, Trajectory,
+};
+use limbkin_core::{Error, Workspace};
+use nalgebra::DVector;
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+use std::cell::RefCell;
+
+/// What drives the joints.
+enum Torque<'py> {
+    Zero,
+    Constant(Vec<f64>),
+    Callable(Bound<'py, PyAny>),
+    Pd(PdController<f64>),
+    Computed(Box<ComputedTorque<f64>>),
+}
+
+fn gains(
+    obj: Option<&Bound<'_, PyAny>>,
+    name: &str,
+    n: usize,
+    default: Option<f64>,
+) -> PyResult<DVector<f64>> {
+    match obj {
+        None => match default {
+            Some(d) => Ok(DVector::from_element(n, d)),
+            None => Err(PyValueError::new_err(format!(
+                "{name} is required for this controller"
+            ))),
+        },
+        Some(v) => {
+            if let Ok(x) = v.extract::<f64>() {
+                return Ok(DVector::from_element(n, x));
+            }
+            Ok(DVector::from_vec(fixed(v, name, &[n])?))
+        }
+    }
+}
+
+#[pymethods]
+impl Robot {
+    /// simulate(q0, qd0, t_end, dt, torque=None, method="rk4", kp=None, kd=None, q_ref=None, qd_ref=None)
+    ///
+    /// Integrates M q̈ + h = τ + τ_passive from (q0, qd0) to `t_end` in steps of `dt`.
+    /// `torque`: None (zero), a number or (dof,) array (constant), a callable
+    /// `f(t, q, qd) -> (dof,)`, "pd" (τ = kp (q_ref − q) + kd (qd_ref − qd)) or
+    /// "computed_torque" (τ = M (kp e + kd ė) + h). `method`: "rk4" or "semi_implicit_euler".
+    /// Returns a dict with `t` (S,), `q`, `qd`, `qdd`, `tau` (S, dof), S = steps + 1;
+    /// `tau` is the driving torque (without the passive part).
+    #[pyo3(signature = (q0, qd0, t_end, dt, torque=None, method="rk4", kp=None, kd=None, q_ref=None, qd_ref=None))]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        q0: &Bound<'py, PyAny>,
+        qd0: &Bound<'py, PyAny>,
+        t_end: f64,
+        dt: f64,
+        torque: Option<&Bound<'py, PyAny>>,
+        method: &str,
+        kp: Option<&Bound<'py, PyAny>>,
+        kd: Option<&Bound<'py, PyAny>>,
+        q_ref: Option<&Bound<'py, PyAny>>,
+        qd_ref: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.model.dof();
+        let integrator = match method {
+            "rk4" => Integrator::Rk4,
+            "semi_implicit_euler" | "euler" => Integrator::SemiImplicitEuler,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "method: expected \"rk4\" or \"semi_implicit_euler\", got {other:?}"
+                )))
+            }
+        };
+        if !(dt.is_finite() && dt > 0.0 && t_end.is_finite() && t_end >= 0.0) {
+            return Err(PyValueError::new_err(
+                "dt must be > 0 and t_end >= 0, both finite",
+            ));
+        }
+        let steps_f = t_end / dt;
+        let steps = steps_f.round();
+        if (steps_f - steps).abs() > 1e-6 * steps.max(1.0) {
+            return Err(PyValueError::new_err(format!(
+                "t_end / dt = {steps_f} is not a whole number of steps"
+            )));
+        }
+        if steps > 1e8 {
+            return Err(PyValueError::new_err(
+                "more than 1e8 steps: use a larger dt or a shorter t_end",
+            ));
+        }
+        let steps = steps as usize;
+        let q0v = vectors(q0, "q0", n)?;
+        let qd0v = vectors(qd0, "qd0", n)?;
+        if q0v.batch.is_some() || qd0v.batch.is_some() {
+            return Err(PyValueError::new_err(format!(
+                "q0, qd0: expected shape ({n},)"
+            )));
+        }
+        let pd = |py_q_ref: Option<&Bound<'py, PyAny>>| -> PyResult<PdController<f64>> {
+            Ok(PdController {
+                kp: gains(kp, "kp", n, None)?,
+                kd: gains(kd, "kd", n, None)?,
+                q_ref: match py_q_ref {
+                    Some(r) => DVector::from_vec(fixed(r, "q_ref", &[n])?),
+                    None => {
+                        return Err(PyValueError::new_err(
+                            "q_ref is required for this controller",
+                        ))
+                    }
+                },
+                qd_ref: gains(qd_ref, "qd_ref", n, Some(0.0))?,
+            })
+        };
+        let mut drive = match torque {
+            None => Torque::Zero,
+            Some(t) if t.is_instance_of::<PyString>() => match t.extract::<String>()?.as_str() {
+                "pd" => Torque::Pd(pd(q_ref)?),
+                "computed_torque" => Torque::Computed(Box::new(ComputedTorque::new(&self.model, pd(q_ref)?, DVector::zeros(n)))),
+                other => return Err(PyValueError::new_err(format!("torque: expected \"pd\" or \"computed_torque\", got {other:?}"))),
+            },
+            Some(t) if t.is_callable() => Torque::Callable(t.clone()),
+            Some(t) => match t.extract::<f64>() {
+                Ok(x) => Torque::Constant(vec![x; n]),
+                Err(_) => Torque::Constant(fixed(t, "torque", &[n]).map_err(|_| {
+                    PyTypeError::new_err(format!("torque: expected None, a number, a ({n},) array, a callable, \"pd\" or \"computed_torque\""))
+                })?),
+            },
+        };
+        let s = steps + 1;
+        let (mut t, mut q, mut qd, mut qdd, mut tau) = (
+            vec![0.0; s],
+            vec![0.0; s * n],
+            vec![0.0; s * n],
+            vec![0.0; s * n],
+            vec![0.0; s * n],
+        );
+        let out = Trajectory {
+            t: &mut t,
+            q: &mut q,
+            qd: &mut qd,
+            qdd: &mut qdd,
+            tau: &mut tau,
+        };
+        let callback_error: RefCell<Option<PyErr>> = RefCell::new(None);
+        let model = &self.model;
+        let mut ws = Workspace::new(model);
+        let controller =
+            |time: f64, qs: &[f64], qds: &[f64], out_tau: &mut [f64]| -> limbkin_core::Result<()> {
+                match &mut drive {
+                    Torque::Zero => out_tau.fill(0.0),
+                    Torque::Constant(c) => out_tau.copy_from_slice(c),
+                    Torque::Pd(c) => c.torque(qs, qds, out_tau),
+                    Torque::Computed(c) => c.torque(model, qs, qds, out_tau)?,
+                    Torque::Callable(f) => {
+                        let result = (|| -> PyResult<Vec<f64>> {
+                            let (qa, qda) =
+                                (PyArray1::from_slice(py, qs), PyArray1::from_slice(py, qds));
+                            let r = f.call1((time, qa, qda))?;
+                            fixed(&r, "torque(t, q, qd)", &[qs.len()])
+                        })();
+                        match result {
+                            Ok(v) => out_tau.copy_from_slice(&v),
+                            Err(e) => {
+                                *callback_error.borrow_mut() = Some(e);
+                                return Err(Error::InvalidModel(
+                                    "the torque callback raised".into(),
+                                ));
+                            }
+                        }
+                    }
+                }
+                Ok(())
+            };
+        let r = simulate(
+            model,
+            &mut ws,
+            q0v.data(),
+            qd0v.data(),
+            dt,
+            steps,
+            integrator,
+            controller,
+            out,
+        );
+        if let Some(e) = callback_error.into_inner() {
+            return Err(e);
+        }
+        r.py()?;
+        let d = PyDict::new(py);
+        d.set_item("t", PyArray1::from_vec(py, t))?;
+        for (name, v) in [("q", q), ("qd", qd), ("qdd", qdd), ("tau", tau)] {
+            d.set_item(name, PyArray1::from_vec(py, v).reshape([s, n])?)?;
+        }
+        Ok(d)
+    }
+}

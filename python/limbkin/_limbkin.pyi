@@ -1,0 +1,213 @@
+"""Kinematics and dynamics of serial limbs (compiled core of the `limbkin` package).
+
+Type stubs of the Rust extension module ``limbkin._limbkin`` (see crates/limbkin-py).
+Every ``q`` / ``qd`` accepts any real array-like of shape ``(dof,)`` or ``(B, dof)``;
+results are new float64 arrays, or the caller's ``out`` array (float64, C-contiguous,
+writeable, exact shape), which is then returned.
+"""
+
+import os
+from collections.abc import Callable, Iterable, Sequence
+from typing import Any, ClassVar, Literal, final
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+__all__ = [
+    "__version__",
+    "Robot",
+    "LimbkinError",
+    "UrdfError",
+    "ModelError",
+    "SingularError",
+    "ConvergenceError",
+    "ModelWarning",
+]
+
+_Float64Array = npt.NDArray[np.float64]
+_Reference = Literal["local", "world", "local_world_aligned"]
+_Convention = Literal["standard", "modified"]
+_JointType = Literal["revolute", "continuous", "prismatic"]
+_Seed = int | Sequence[int] | np.random.SeedSequence | np.random.BitGenerator | np.random.Generator | None
+
+class LimbkinError(Exception):
+    """Base class of every limbkin error."""
+
+class UrdfError(LimbkinError):
+    """The URDF cannot be read or holds no usable chain."""
+
+class ModelError(LimbkinError):
+    """The model is invalid."""
+
+class SingularError(LimbkinError):
+    """A representation or matrix is singular here."""
+
+class ConvergenceError(LimbkinError):
+    """An iterative solver did not converge."""
+
+class ModelWarning(UserWarning):
+    """Doubtful but common model data (loaded anyway)."""
+
+@final
+class Robot:
+    """A serial chain (robot arm or limb) and everything computed on it.
+
+    6-vectors are ``[linear; angular]``; poses are 4×4 homogeneous matrices in the base
+    frame. Not constructible directly: use ``from_urdf``, ``from_urdf_string``,
+    ``from_dh`` or ``limbkin.ChainBuilder``.
+    """
+
+    __hash__: ClassVar[None]  # type: ignore[assignment]
+
+    # -- construction -------------------------------------------------------------------
+    @staticmethod
+    def from_urdf(
+        path: str | os.PathLike[str],
+        base: str | None = None,
+        tip: str | None = None,
+        strict: bool = False,
+    ) -> Robot:
+        """The chain ``base → tip`` of a URDF file (defaults: root link, single leaf)."""
+
+    @staticmethod
+    def from_urdf_string(
+        xml: str,
+        base: str | None = None,
+        tip: str | None = None,
+        strict: bool = False,
+    ) -> Robot:
+        """As ``from_urdf``, from the text of a URDF document."""
+
+    @staticmethod
+    def from_dh(
+        rows: Iterable[dict[str, Any]],
+        convention: _Convention = "standard",
+        base: npt.ArrayLike | None = None,
+        tool: npt.ArrayLike | None = None,
+    ) -> Robot:
+        """A chain from DH rows (dicts with ``type`` "R"/"P", ``a``, ``alpha``, ``d``, ``theta`` …)."""
+
+    @staticmethod
+    def _from_chain(spec: dict[str, Any], strict: bool = False) -> Robot:
+        """Builds a robot from the specification dict of ``limbkin.ChainBuilder``."""
+
+    @staticmethod
+    def _from_state(state: bytes) -> Robot:
+        """Rebuilds a robot from ``__reduce__``'s state (exact round trip)."""
+
+    def __reduce__(self) -> tuple[Callable[[bytes], Robot], tuple[bytes]]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+
+    # -- description --------------------------------------------------------------------
+    @property
+    def dof(self) -> int:
+        """Number of joint variables (length of ``q``)."""
+
+    @property
+    def name(self) -> str:
+        """Model name."""
+
+    @property
+    def base_name(self) -> str:
+        """Name of the base link: every pose and WORLD quantity is expressed in it."""
+
+    @property
+    def tip_name(self) -> str:
+        """Name of the tip link (the tool frame is the tip link composed with ``tool``)."""
+
+    @property
+    def joint_names(self) -> list[str]:
+        """Names of the joints, base → tip."""
+
+    @property
+    def joint_types(self) -> list[_JointType]:
+        """"revolute", "continuous" (no position limits) or "prismatic", per joint."""
+
+    @property
+    def frame_names(self) -> list[str]:
+        """Names of every frame (links, the base, the tool frame, user frames)."""
+
+    @property
+    def lower_limits(self) -> _Float64Array:
+        """Lower position limits, shape (dof,) (-inf where unbounded)."""
+
+    @property
+    def upper_limits(self) -> _Float64Array:
+        """Upper position limits, shape (dof,) (+inf where unbounded)."""
+
+    @property
+    def velocity_limits(self) -> _Float64Array:
+        """Velocity limits, shape (dof,)."""
+
+    @property
+    def effort_limits(self) -> _Float64Array:
+        """Effort limits, shape (dof,)."""
+
+    @property
+    def gravity(self) -> _Float64Array:
+        """Gravity in the base frame, shape (3,), default (0, 0, -9.81) m/s²."""
+
+    @gravity.setter
+    def gravity(self, g: npt.ArrayLike) -> None: ...
+    @property
+    def tool(self) -> _Float64Array:
+        """Tool transform (tip link → tool frame), shape (4, 4)."""
+
+    @tool.setter
+    def tool(self, t: npt.ArrayLike) -> None: ...
+    @property
+    def diagnostics(self) -> list[str]:
+        """Warnings raised while loading (doubtful inertias …), as sentences."""
+
+    # -- kinematics ---------------------------------------------------------------------
+    def fk(
+        self,
+        q: npt.ArrayLike,
+        frame: str | None = None,
+        out: _Float64Array | None = None,
+    ) -> _Float64Array:
+        """Pose of ``frame`` (default: the tool frame): (4, 4) or (B, 4, 4)."""
+
+    def fk_all(self, q: npt.ArrayLike, out: _Float64Array | None = None) -> _Float64Array:
+        """Poses of the base and every joint frame: (dof+1, 4, 4) or (B, dof+1, 4, 4)."""
+
+    def jacobian(
+        self,
+        q: npt.ArrayLike,
+        frame: str | None = None,
+        reference: _Reference = "local_world_aligned",
+        out: _Float64Array | None = None,
+    ) -> _Float64Array:
+        """Frame Jacobian, rows ``[vx vy vz wx wy wz]``: (6, dof) or (B, 6, dof)."""
+
+    def jacobian_dot(
+        self,
+        q: npt.ArrayLike,
+        qd: npt.ArrayLike,
+        frame: str | None = None,
+        reference: _Reference = "local_world_aligned",
+        out: _Float64Array | None = None,
+    ) -> _Float64Array:
+        """Time derivative of ``jacobian`` along ``qd`` (same shape as ``q``)."""
+
+    def analytic_jacobian(
+        self,
+        q: npt.ArrayLike,
+        frame: str | None = None,
+        out: _Float64Array | None = None,
+    ) -> _Float64Array:
+        """Position and roll-pitch-yaw rates: (6, dof) or (B, 6, dof); may raise SingularError."""
+
+    # -- configurations -----------------------------------------------------------------
+    def neutral_configuration(self) -> _Float64Array:
+        """Zeros, moved inside the limits where 0 is outside: (dof,)."""
+
+    def random_configuration(self, n: int | None = None, seed: _Seed = None) -> _Float64Array:
+        """Uniform within the limits (unbounded joints in [-pi, pi]): (dof,) or (n, dof)."""
+
+    def within_limits(self, q: npt.ArrayLike) -> bool | npt.NDArray[np.bool_]:
+        """``lower <= q <= upper`` per row: a bool, or a (B,) bool array for a batch."""
+
+    def clamp(self, q: npt.ArrayLike) -> _Float64Array:
+        """``q`` (same shape) with each joint clipped into its position limits."""
