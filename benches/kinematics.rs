@@ -1,1 +1,37 @@
-fn main() {}
+//! Criterion benchmarks: forward kinematics and the tip Jacobian (UR5, Panda).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use limbkin_benches::{models, state};
+use limbkin_core::algo::jacobian::{frame_jacobian, frame_jacobian_time_variation};
+use limbkin_core::algo::kinematics::{forward_kinematics, frame_placement};
+use limbkin_core::{Reference, Workspace};
+use std::hint::black_box;
+
+fn kinematics(c: &mut Criterion) {
+    for (name, model) in models() {
+        let mut ws = Workspace::new(&model);
+        let (q, qd) = (state(model.dof(), 1), state(model.dof(), 2));
+        c.bench_function(&format!("{name}/forward_kinematics"), |b| {
+            b.iter(|| forward_kinematics(&model, &mut ws, black_box(&q)).unwrap())
+        });
+        c.bench_function(&format!("{name}/tip_placement"), |b| {
+            b.iter(|| frame_placement(&model, &mut ws, black_box(&q), model.tip()).unwrap())
+        });
+        for (label, r) in [("local", Reference::Local), ("world", Reference::World), ("lwa", Reference::LocalWorldAligned)] {
+            c.bench_function(&format!("{name}/tip_jacobian_{label}"), |b| {
+                b.iter(|| {
+                    frame_jacobian(&model, &mut ws, black_box(&q), model.tip(), r).unwrap();
+                })
+            });
+        }
+        c.bench_function(&format!("{name}/tip_jacobian_dot_lwa"), |b| {
+            b.iter(|| {
+                frame_jacobian_time_variation(&model, &mut ws, black_box(&q), &qd, model.tip(), Reference::LocalWorldAligned)
+                    .unwrap();
+            })
+        });
+    }
+}
+
+criterion_group!(benches, kinematics);
+criterion_main!(benches);

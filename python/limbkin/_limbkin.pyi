@@ -8,7 +8,7 @@ writeable, exact shape), which is then returned.
 
 import os
 from collections.abc import Callable, Iterable, Sequence
-from typing import Any, ClassVar, Literal, final
+from typing import Any, ClassVar, Literal, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -206,8 +206,18 @@ class Robot:
     def random_configuration(self, n: int | None = None, seed: _Seed = None) -> _Float64Array:
         """Uniform within the limits (unbounded joints in [-pi, pi]): (dof,) or (n, dof)."""
 
-    def within_limits(self, q: npt.ArrayLike) -> bool | npt.NDArray[np.bool_]:
-        """``lower <= q <= upper`` per row: a bool, or a (B,) bool array for a batch."""
+    @overload
+    def within_limits(self, q: Sequence[float]) -> bool:
+        """``lower <= q <= upper`` for every joint of one configuration."""
+
+    @overload
+    def within_limits(self, q: Sequence[Sequence[float]]) -> npt.NDArray[np.bool_]:
+        """``lower <= q <= upper`` per row of a batch: a (B,) bool array."""
+
+    @overload
+    def within_limits(self, q: npt.ArrayLike) -> Any:
+        """A bool for a (dof,) array, a (B,) bool array for a (B, dof) batch (the static type
+        cannot tell them apart)."""
 
     def clamp(self, q: npt.ArrayLike) -> _Float64Array:
         """``q`` (same shape) with each joint clipped into its position limits."""

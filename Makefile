@@ -1,0 +1,58 @@
+# The README's two commands for a fresh machine, and their set-up:
+#   make demo   venv + build + the lecture's worked examples on built-in models
+#   make test   venv + test dependencies + every check (Rust, no_std, Python vs Pinocchio)
+
+VENV        ?= .venv
+PYTHON      ?= python3
+PY          := $(VENV)/bin/python
+PIP         := $(VENV)/bin/pip
+MATURIN     := $(VENV)/bin/maturin
+export VIRTUAL_ENV := $(abspath $(VENV))
+NO_STD_TARGET := thumbv7em-none-eabihf
+
+.PHONY: demo test develop rust-test no-std python-test bench compare clean
+
+$(VENV)/.created:
+	$(PYTHON) -m venv $(VENV)
+	$(PIP) install -q --upgrade pip
+	$(PIP) install -q "maturin>=1.9.4,<2" "numpy>=1.24"
+	touch $@
+
+$(VENV)/.test-deps: $(VENV)/.created
+	$(PIP) install -q "pytest>=7" "mypy>=1.10" "pin>=3" "example-robot-data>=4"
+	touch $@
+
+develop: $(VENV)/.created
+	$(MATURIN) develop --release -q
+
+demo: develop
+	$(PY) -m limbkin demo
+
+rust-test:
+	cargo fmt --all --check
+	cargo clippy --workspace --all-targets -- -D warnings
+	cargo test --workspace
+
+no-std:
+	cargo build -p limbkin-core --no-default-features --features libm
+	@if rustup target list --installed 2>/dev/null | grep -qx $(NO_STD_TARGET); then \
+		cargo build -p limbkin-core --no-default-features --features libm --target $(NO_STD_TARGET); \
+	else \
+		echo "skipping the $(NO_STD_TARGET) build: that target is not installed (rustup target add $(NO_STD_TARGET))"; \
+	fi
+
+python-test: $(VENV)/.test-deps develop
+	$(PY) -m mypy.stubtest limbkin
+	$(PY) -m mypy python/limbkin
+	$(PY) -m pytest -q python/tests README.md
+
+test: $(VENV)/.test-deps rust-test no-std python-test
+
+bench:
+	cargo bench -p limbkin-benches
+
+compare: $(VENV)/.test-deps develop
+	$(PY) benches/compare.py
+
+clean:
+	rm -rf $(VENV) target
