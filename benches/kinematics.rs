@@ -17,7 +17,11 @@ fn kinematics(c: &mut Criterion) {
         c.bench_function(&format!("{name}/tip_placement"), |b| {
             b.iter(|| frame_placement(&model, &mut ws, black_box(&q), model.tip()).unwrap())
         });
-        for (label, r) in [("local", Reference::Local), ("world", Reference::World), ("lwa", Reference::LocalWorldAligned)] {
+        for (label, r) in [
+            ("local", Reference::Local),
+            ("world", Reference::World),
+            ("lwa", Reference::LocalWorldAligned),
+        ] {
             c.bench_function(&format!("{name}/tip_jacobian_{label}"), |b| {
                 b.iter(|| {
                     frame_jacobian(&model, &mut ws, black_box(&q), model.tip(), r).unwrap();
@@ -26,8 +30,15 @@ fn kinematics(c: &mut Criterion) {
         }
         c.bench_function(&format!("{name}/tip_jacobian_dot_lwa"), |b| {
             b.iter(|| {
-                frame_jacobian_time_variation(&model, &mut ws, black_box(&q), &qd, model.tip(), Reference::LocalWorldAligned)
-                    .unwrap();
+                frame_jacobian_time_variation(
+                    &model,
+                    &mut ws,
+                    black_box(&q),
+                    &qd,
+                    model.tip(),
+                    Reference::LocalWorldAligned,
+                )
+                .unwrap();
             })
         });
     }

@@ -5,13 +5,20 @@ use limbkin_core::Model;
 
 /// UR5 (tip `ee_link`) from the project's URDF.
 pub fn ur5() -> Model<f64> {
-    let opts = UrdfOptions { tip: Some("ee_link".into()), ..Default::default() };
+    let opts = UrdfOptions {
+        tip: Some("ee_link".into()),
+        ..Default::default()
+    };
     Model::from_urdf_str(include_str!("../../tests/models/ur5.urdf"), &opts).expect("ur5.urdf")
 }
 
 /// Panda arm (tip `panda_hand`) from the project's URDF.
 pub fn panda() -> Model<f64> {
-    let opts = UrdfOptions { base: Some("panda_link0".into()), tip: Some("panda_hand".into()), ..Default::default() };
+    let opts = UrdfOptions {
+        base: Some("panda_link0".into()),
+        tip: Some("panda_hand".into()),
+        ..Default::default()
+    };
     Model::from_urdf_str(include_str!("../../tests/models/panda.urdf"), &opts).expect("panda.urdf")
 }
 

@@ -8,7 +8,7 @@ writeable, exact shape), which is then returned.
 
 import os
 from collections.abc import Callable, Iterable, Sequence
-from typing import Any, ClassVar, Literal, final, overload
+from typing import Any, ClassVar, Literal, TypedDict, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -30,6 +30,18 @@ _Reference = Literal["local", "world", "local_world_aligned"]
 _Convention = Literal["standard", "modified"]
 _JointType = Literal["revolute", "continuous", "prismatic"]
 _Seed = int | Sequence[int] | np.random.SeedSequence | np.random.BitGenerator | np.random.Generator | None
+# external wrenches: frame name -> [fx, fy, fz, nx, ny, nz], shape (6,) or (B, 6)
+_Wrenches = dict[str, npt.ArrayLike]
+_TorqueCallback = Callable[[float, _Float64Array, _Float64Array], npt.ArrayLike]
+
+class _Trajectory(TypedDict):
+    """The result of ``Robot.simulate`` (S = steps + 1 samples)."""
+
+    t: _Float64Array  # (S,)
+    q: _Float64Array  # (S, dof)
+    qd: _Float64Array  # (S, dof)
+    qdd: _Float64Array  # (S, dof)
+    tau: _Float64Array  # (S, dof), the driving torque (without the passive part)
 
 class LimbkinError(Exception):
     """Base class of every limbkin error."""
@@ -221,3 +233,165 @@ class Robot:
 
     def clamp(self, q: npt.ArrayLike) -> _Float64Array:
         """``q`` (same shape) with each joint clipped into its position limits."""
+
+    # -- dynamics -----------------------------------------------------------------------
+    @property
+    def damping(self) -> _Float64Array:
+        """Viscous damping per joint, shape (dof,)."""
+
+    @property
+    def friction(self) -> _Float64Array:
+        """Coulomb friction per joint, shape (dof,)."""
+
+    @property
+    def armature(self) -> _Float64Array:
+        """Armature (rotor inertia) per joint, shape (dof,)."""
+
+    @property
+    def total_mass(self) -> float:
+        """Total mass carried by the movable joints (kg)."""
+
+    def set_joint_dynamics(
+        self,
+        joint: str,
+        damping: float | None = None,
+        friction: float | None = None,
+        armature: float | None = None,
+        stiffness: float | None = None,
+        rest_position: float | None = None,
+    ) -> None:
+        """Sets the passive properties of one joint (by name; ``None`` keeps a value)."""
+
+    def rnea(
+        self,
+        q: npt.ArrayLike,
+        qd: npt.ArrayLike,
+        qdd: npt.ArrayLike,
+        f_ext: _Wrenches | None = None,
+        f_ext_reference: _Reference = "local",
+        out: _Float64Array | None = None,
+    ) -> _Float64Array:
+        """Inverse dynamics τ = M q̈ + C q̇ + g − Σ Jᵀ f_ext: (dof,) or (B, dof)."""
+
+    def gravity_torques(self, q: npt.ArrayLike, out: _Float64Array | None = None) -> _Float64Array:
+        """g(q), the torques holding the arm still: (dof,) or (B, dof)."""
+
+    def nonlinear_effects(
+        self, q: npt.ArrayLike, qd: npt.ArrayLike, out: _Float64Array | None = None
+    ) -> _Float64Array:
+        """h = C(q, q̇) q̇ + g(q): (dof,) or (B, dof)."""
+
+    def static_torques(
+        self,
+        q: npt.ArrayLike,
+        f_ext: _Wrenches | None = None,
+        f_ext_reference: _Reference = "local",
+        out: _Float64Array | None = None,
+    ) -> _Float64Array:
+        """τ = g(q) − Σ Jᵀ f_ext: (dof,) or (B, dof)."""
+
+    def mass_matrix(self, q: npt.ArrayLike, out: _Float64Array | None = None) -> _Float64Array:
+        """M(q) by CRBA, full and symmetric: (dof, dof) or (B, dof, dof)."""
+
+    def minv(
+        self,
+        q: npt.ArrayLike,
+        method: Literal["aba", "cholesky"] = "aba",
+        out: _Float64Array | None = None,
+    ) -> _Float64Array:
+        """M(q)⁻¹: (dof, dof) or (B, dof, dof)."""
+
+    def coriolis_matrix(
+        self, q: npt.ArrayLike, qd: npt.ArrayLike, out: _Float64Array | None = None
+    ) -> _Float64Array:
+        """C(q, q̇) in Christoffel form: (dof, dof) or (B, dof, dof)."""
+
+    @overload
+    def kinetic_energy(self, q: Sequence[float], qd: Sequence[float]) -> float:
+        """T = ½ q̇ᵀ M(q) q̇ of one state."""
+
+    @overload
+    def kinetic_energy(self, q: Sequence[Sequence[float]], qd: Sequence[Sequence[float]]) -> _Float64Array:
+        """T per row of a batch: (B,)."""
+
+    @overload
+    def kinetic_energy(self, q: npt.ArrayLike, qd: npt.ArrayLike) -> Any:
+        """A float for (dof,) arrays, a (B,) array for (B, dof) batches."""
+
+    @overload
+    def potential_energy(self, q: Sequence[float]) -> float:
+        """V = −Σ m g·c of one configuration."""
+
+    @overload
+    def potential_energy(self, q: Sequence[Sequence[float]]) -> _Float64Array:
+        """V per row of a batch: (B,)."""
+
+    @overload
+    def potential_energy(self, q: npt.ArrayLike) -> Any:
+        """A float for a (dof,) array, a (B,) array for a (B, dof) batch."""
+
+    def lagrange_torques(
+        self,
+        q: npt.ArrayLike,
+        qd: npt.ArrayLike,
+        qdd: npt.ArrayLike,
+        out: _Float64Array | None = None,
+    ) -> _Float64Array:
+        """M q̈ + C q̇ + g from M, C and g: (dof,) or (B, dof)."""
+
+    def aba(
+        self,
+        q: npt.ArrayLike,
+        qd: npt.ArrayLike,
+        tau: npt.ArrayLike,
+        f_ext: _Wrenches | None = None,
+        f_ext_reference: _Reference = "local",
+        out: _Float64Array | None = None,
+    ) -> _Float64Array:
+        """Forward dynamics q̈ = M⁻¹ (τ − h + Σ Jᵀ f_ext): (dof,) or (B, dof)."""
+
+    def forward_dynamics(
+        self,
+        q: npt.ArrayLike,
+        qd: npt.ArrayLike,
+        tau: npt.ArrayLike,
+        f_ext: _Wrenches | None = None,
+        f_ext_reference: _Reference = "local",
+        out: _Float64Array | None = None,
+    ) -> _Float64Array:
+        """Alias of ``aba``."""
+
+    def joint_reaction_wrenches(
+        self,
+        q: npt.ArrayLike,
+        qd: npt.ArrayLike,
+        qdd: npt.ArrayLike,
+        f_ext: _Wrenches | None = None,
+        f_ext_reference: _Reference = "local",
+        reference: _Reference = "local",
+        out: _Float64Array | None = None,
+    ) -> _Float64Array:
+        """Row k: the wrench ``[f; n]`` joint k+1 transmits to its child: (dof, 6) or (B, dof, 6)."""
+
+    def passive_torques(
+        self, q: npt.ArrayLike, qd: npt.ArrayLike, out: _Float64Array | None = None
+    ) -> _Float64Array:
+        """−b q̇ − f_c sign(q̇) − k (q − q_rest): (dof,) or (B, dof)."""
+
+    def simulate(
+        self,
+        q0: npt.ArrayLike,
+        qd0: npt.ArrayLike,
+        t_end: float,
+        dt: float,
+        torque: Literal["pd", "computed_torque"] | _TorqueCallback | npt.ArrayLike | None = None,
+        method: Literal["rk4", "semi_implicit_euler"] = "rk4",
+        kp: npt.ArrayLike | None = None,
+        kd: npt.ArrayLike | None = None,
+        q_ref: npt.ArrayLike | None = None,
+        qd_ref: npt.ArrayLike | None = None,
+    ) -> _Trajectory:
+        """Integrates M q̈ + h = τ + τ_passive from (q0, qd0) to ``t_end`` in steps of ``dt``.
+
+        ``torque``: None (zero), a number or (dof,) array (constant), ``f(t, q, qd)``,
+        "pd" or "computed_torque" (gains ``kp``, ``kd``, reference ``q_ref``, ``qd_ref``)."""

@@ -180,8 +180,19 @@ const CHAIN_KEYS: &[&str] = &[
     "name", "base", "gravity", "tool", "tip", "joints", "bodies", "frames",
 ];
 const JOINT_KEYS: &[&str] = &[
-    "name", "type", "origin", "axis", "lower", "upper", "velocity", "effort", "damping", "friction",
-    "armature", "stiffness", "rest_position",
+    "name",
+    "type",
+    "origin",
+    "axis",
+    "lower",
+    "upper",
+    "velocity",
+    "effort",
+    "damping",
+    "friction",
+    "armature",
+    "stiffness",
+    "rest_position",
 ];
 const BODY_KEYS: &[&str] = &["joint", "name", "mass", "com", "inertia"];
 const FRAME_KEYS: &[&str] = &["joint", "name", "origin"];
@@ -250,9 +261,15 @@ pub fn chain(spec: &Bound<'_, PyAny>) -> PyResult<ChainBuilder<f64>> {
         b = b
             .joint(&name, kind, origin, axis)
             .limits(limits)
-            .dynamics(row.finite_or("damping", 0.0)?, row.finite_or("friction", 0.0)?)
+            .dynamics(
+                row.finite_or("damping", 0.0)?,
+                row.finite_or("friction", 0.0)?,
+            )
             .armature(row.finite_or("armature", 0.0)?)
-            .spring(row.finite_or("stiffness", 0.0)?, row.finite_or("rest_position", 0.0)?);
+            .spring(
+                row.finite_or("stiffness", 0.0)?,
+                row.finite_or("rest_position", 0.0)?,
+            );
     }
     for (i, body) in list("bodies")?.iter().enumerate() {
         let row = Row::new(body, format!("bodies[{i}]"), BODY_KEYS)?;
