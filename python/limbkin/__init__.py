@@ -21,6 +21,10 @@ from limbkin._limbkin import (
     SingularError,
     UrdfError,
     __version__,
+    quaternion_to_rotation,
+    rotation_to_quaternion,
+    rotation_to_rpy,
+    rpy_to_rotation,
 )
 from limbkin.builder import ChainBuilder
 from limbkin import robots
@@ -35,5 +39,9 @@ __all__ = [
     "SingularError",
     "UrdfError",
     "__version__",
+    "quaternion_to_rotation",
     "robots",
+    "rotation_to_quaternion",
+    "rotation_to_rpy",
+    "rpy_to_rotation",
 ]

@@ -23,6 +23,10 @@ __all__ = [
     "SingularError",
     "ConvergenceError",
     "ModelWarning",
+    "rotation_to_rpy",
+    "rotation_to_quaternion",
+    "rpy_to_rotation",
+    "quaternion_to_rotation",
 ]
 
 _Float64Array = npt.NDArray[np.float64]
@@ -42,6 +46,21 @@ class _Trajectory(TypedDict):
     qd: _Float64Array  # (S, dof)
     qdd: _Float64Array  # (S, dof)
     tau: _Float64Array  # (S, dof), the driving torque (without the passive part)
+
+def rotation_to_rpy(r: npt.ArrayLike) -> _Float64Array:
+    """Roll, pitch, yaw with R = Rz(yaw)·Ry(pitch)·Rx(roll), pitch in [-pi/2, pi/2].
+
+    ``r``: (3, 3) rotations or (4, 4) poses, or a batch of them; returns (3,) or (B, 3).
+    """
+
+def rotation_to_quaternion(r: npt.ArrayLike) -> _Float64Array:
+    """Unit quaternion (w, x, y, z), w >= 0, of (3, 3) / (4, 4) or batched: (4,) or (B, 4)."""
+
+def rpy_to_rotation(rpy: npt.ArrayLike) -> _Float64Array:
+    """R = Rz(yaw)·Ry(pitch)·Rx(roll) from (3,) or (B, 3): (3, 3) or (B, 3, 3)."""
+
+def quaternion_to_rotation(q: npt.ArrayLike) -> _Float64Array:
+    """Rotation of a (w, x, y, z) quaternion (normalized here), (4,) or (B, 4): (3, 3) or (B, 3, 3)."""
 
 class LimbkinError(Exception):
     """Base class of every limbkin error."""

@@ -10,6 +10,7 @@ import math
 from typing import TextIO
 
 import numpy as np
+import numpy.typing as npt
 
 from limbkin import robots
 from limbkin.builder import ChainBuilder
@@ -17,7 +18,7 @@ from limbkin.builder import ChainBuilder
 ROWS = [0, 1, 5]  # (x, y, rotation about z) rows of a planar arm's 6 × n Jacobian
 
 
-def _fmt(x: object) -> str:
+def _fmt(x: npt.ArrayLike) -> str:
     a = np.array(x, dtype=float, ndmin=1) + 0.0  # + 0.0 turns -0.0 into 0.0
     scalar = np.ndim(x) == 0
     a[np.abs(a) < 1e-13] = 0.0
@@ -28,11 +29,11 @@ def _fmt(x: object) -> str:
     return "[" + "; ".join(" ".join(f"{v:8.4g}" for v in row) for row in a) + "]"
 
 
-def _check(out: TextIO, what: str, got: object, want: object, tol: float = 1e-12) -> None:
+def _check(out: TextIO, what: str, got: npt.ArrayLike, want: npt.ArrayLike, tol: float = 1e-12) -> None:
     ok = bool(np.allclose(got, want, rtol=0, atol=tol))
     out.write(f"    {what}\n        limbkin {_fmt(got)}\n        slides  {_fmt(want)}   {'ok' if ok else 'MISMATCH'}\n")
     if not ok:
-        raise AssertionError(f"{what}: {got} != {want}")
+        raise AssertionError(f"{what}: {_fmt(got)} != {_fmt(want)}")
 
 
 def rp_polar(out: TextIO) -> None:
@@ -105,15 +106,26 @@ def planar_2r(out: TextIO) -> None:
 
 def dynamics(out: TextIO) -> None:
     out.write("\n4. Dynamics\n")
-    m, b, k, force = 2.0, 4.0, 50.0, 10.0
-    msd = (ChainBuilder("mass_spring_damper").prismatic("x", axis=(1, 0, 0), damping=b, stiffness=k)
-           .body("mass", mass=m, inertia=np.eye(3) * 0.01).build())
-    run = msd.simulate([0.0], [0.0], 3.0, 1e-3, torque=force)
-    wn, zeta = math.sqrt(k / m), b / (2 * math.sqrt(k * m))
-    wd = wn * math.sqrt(1 - zeta ** 2)
-    tt = run["t"][-1]
-    exact = force / k * (1 - math.exp(-zeta * wn * tt) * (math.cos(wd * tt) + zeta / math.sqrt(1 - zeta ** 2) * math.sin(wd * tt)))
-    _check(out, "mass-spring-damper m x'' + b x' + k x = F, x(3 s)", run["q"][-1, 0], exact, 1e-6)
+    m, k, force = 2.0, 50.0, 10.0
+    wn = math.sqrt(k / m)
+    for zeta, label in ((0.2, "under-damped"), (1.0, "critically damped"), (2.5, "over-damped")):
+        b = 2 * zeta * math.sqrt(k * m)
+        msd = (ChainBuilder("mass_spring_damper").prismatic("x", axis=(1, 0, 0), damping=b, stiffness=k)
+               .body("mass", mass=m, inertia=np.eye(3) * 0.01).build())
+        run = msd.simulate([0.0], [0.0], 1.0, 1e-3, torque=force)  # step input F = 10 N
+        t = run["t"]
+        if zeta < 1:
+            wd = wn * math.sqrt(1 - zeta ** 2)
+            exact = force / k * (1 - np.exp(-zeta * wn * t) * (np.cos(wd * t) + zeta / math.sqrt(1 - zeta ** 2) * np.sin(wd * t)))
+        elif zeta == 1:
+            exact = force / k * (1 - np.exp(-wn * t) * (1 + wn * t))
+        else:
+            s = math.sqrt(zeta ** 2 - 1)
+            r1, r2 = -wn * (zeta - s), -wn * (zeta + s)
+            exact = force / k * (1 - (r2 * np.exp(r1 * t) - r1 * np.exp(r2 * t)) / (r2 - r1))
+        err = float(np.abs(run["q"][:, 0] - exact).max())
+        _check(out, f"mass-spring-damper m x'' + b x' + k x = F, {label} (zeta = {zeta}): x(t) at t = 0.25, 0.5, 1 s "
+               f"(max error over the run {err:.1e} m)", run["q"][[250, 500, 1000], 0], exact[[250, 500, 1000]], 1e-6)
 
     mass, length, g = 3.0, 0.8, 9.81
     i0 = mass * length ** 2 / 3
@@ -128,6 +140,21 @@ def dynamics(out: TextIO) -> None:
            np.array([0.5 * i0 * thd ** 2, mass * g * length / 2 * math.cos(th)]))
     fall = rod.simulate([0.1], [0.0], 0.5, 1e-3)
     out.write(f"    free fall from 0.1 rad: theta(0.5 s) = {fall['q'][-1, 0]:.6f} rad\n")
+
+    m1, m2, l1, lc1, lc2, i1, i2 = 1.5, 0.8, 0.6, 0.3, 0.25, 0.05, 0.02
+    arm = (ChainBuilder("two_link").revolute("q1").body("link1", mass=m1, com=(lc1, 0, 0), inertia=np.diag([0.001, i1, i1]))
+           .revolute("q2", origin=np.array([[1, 0, 0, l1], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]]))
+           .body("link2", mass=m2, com=(lc2, 0, 0), inertia=np.diag([0.001, i2, i2])).gravity((0, -g, 0)).build())
+    q, qd = np.array([0.4, 0.9]), np.array([0.7, -1.1])
+    c1, c2, c12, s2 = math.cos(q[0]), math.cos(q[1]), math.cos(q.sum()), math.sin(q[1])
+    m11 = m1 * lc1 ** 2 + m2 * (l1 ** 2 + lc2 ** 2 + 2 * l1 * lc2 * c2) + i1 + i2
+    m12 = m2 * (lc2 ** 2 + l1 * lc2 * c2) + i2
+    h = -m2 * l1 * lc2 * s2
+    _check(out, "two-link planar arm M(q) (closed form)", arm.mass_matrix(q), np.array([[m11, m12], [m12, m2 * lc2 ** 2 + i2]]))
+    _check(out, "two-link planar arm C(q, qd)", arm.coriolis_matrix(q, qd),
+           np.array([[h * qd[1], h * qd.sum()], [-h * qd[0], 0.0]]))
+    _check(out, "two-link planar arm g(q)", arm.gravity_torques(q),
+           np.array([(m1 * lc1 + m2 * l1) * g * c1 + m2 * lc2 * g * c12, m2 * lc2 * g * c12]))
 
 
 def run(out: TextIO) -> None:

@@ -121,11 +121,18 @@ DOUBTFUL_URDF = MIXED_URDF.replace(
 # ------------------------------------------------------------------------- properties
 
 
+def urdf_limits(path: pathlib.Path, joint_names: list[str]) -> dict[str, Array]:
+    """The ``<limit>`` attributes of the named joints, read from the URDF text."""
+    joints = {j.get("name"): j for j in ET.parse(path).getroot().findall("joint")}
+    limits = [joints[name].find("limit") for name in joint_names]
+    assert all(limit is not None for limit in limits)
+    return {key: np.array([float(limit.get(key, "nan")) for limit in limits if limit is not None])
+            for key in ("lower", "upper", "velocity", "effort")}
+
+
 def test_panda_properties_match_the_urdf(panda: Robot) -> None:
-    joints = {j.get("name"): j for j in ET.parse(PANDA.urdf).getroot().findall("joint")}
     names = [f"panda_joint{i}" for i in range(1, 8)]
-    limit = {k: np.array([float(joints[n].find("limit").get(k)) for n in names])  # type: ignore[union-attr]
-             for k in ("lower", "upper", "velocity", "effort")}
+    limit = urdf_limits(PANDA.urdf, names)
     assert panda.dof == 7
     assert panda.name == "panda"
     assert panda.base_name == "panda_link0"
@@ -502,6 +509,77 @@ def test_one_robot_from_8_threads_gives_the_serial_answers(panda: Robot) -> None
         results = list(ex.map(task, range(96)))
     for method, rows, got in results:
         assert np.array_equal(got, serial[method][rows]), (method, rows)
+
+
+# ------------------------------------------------------------------------- dynamics
+
+# method: (state vectors after q it takes: qd, then qdd or tau; per-row output shape)
+DYNAMICS: dict[str, tuple[int, str]] = {
+    "rnea": (2, "n"), "gravity_torques": (0, "n"), "nonlinear_effects": (1, "n"), "static_torques": (0, "n"),
+    "mass_matrix": (0, "nn"), "minv": (0, "nn"), "coriolis_matrix": (1, "nn"), "lagrange_torques": (2, "n"),
+    "aba": (2, "n"), "forward_dynamics": (2, "n"), "joint_reaction_wrenches": (2, "n6"),
+    "passive_torques": (1, "n"),
+}
+
+
+def dynamics(robot: Robot, method: str, states: tuple[Any, Any, Any], **kwargs: Any) -> Array:
+    extra, _ = DYNAMICS[method]
+    result: Array = getattr(robot, method)(*states[: 1 + extra], **kwargs)
+    return result
+
+
+@pytest.mark.parametrize("method", DYNAMICS)
+def test_dynamics_shapes_batching_and_out(panda: Robot, method: str) -> None:
+    q, qd = samples(panda, 300, seed=41)  # >= 256 rows: the parallel path
+    x = np.random.default_rng(42).uniform(-5.0, 5.0, q.shape)
+    item = {"n": (7,), "nn": (7, 7), "n6": (7, 6)}[DYNAMICS[method][1]]
+    single = np.stack([checked(dynamics(panda, method, (q[i], qd[i], x[i])), item) for i in range(300)])
+    batched = checked(dynamics(panda, method, (q, qd, x)), (300, *item))
+    assert np.array_equal(batched, single)
+    assert np.abs(batched).max() > 1e-3  # not trivially zero on the panda
+    for rows in (slice(0, 1), slice(0, 300)):
+        out = np.full((rows.stop, *item), np.nan)
+        assert dynamics(panda, method, (q[rows], qd[rows], x[rows]), out=out) is out
+        assert np.array_equal(out, batched[rows])
+    out = np.full(item, np.nan)
+    assert dynamics(panda, method, (q[7], qd[7], x[7]), out=out) is out
+    assert np.array_equal(out, single[7])
+
+
+def test_energies_are_floats_for_one_state_and_arrays_for_a_batch(panda: Robot) -> None:
+    q, qd = samples(panda, 300, seed=43)
+    t, v = panda.kinetic_energy(q, qd), panda.potential_energy(q)
+    checked(t, (300,))
+    checked(v, (300,))
+    t0, v0 = panda.kinetic_energy(q[0], qd[0]), panda.potential_energy(q[0])
+    assert type(t0) is float and type(v0) is float
+    assert np.array_equal(t, [panda.kinetic_energy(q[i], qd[i]) for i in range(300)])
+    assert np.array_equal(v, [panda.potential_energy(q[i]) for i in range(300)])
+    np.testing.assert_allclose(t, 0.5 * np.einsum("bi,bij,bj->b", qd, panda.mass_matrix(q), qd), rtol=1e-12)
+    assert (t > 0).all()
+
+
+def test_passive_joint_properties() -> None:
+    r = (ChainBuilder().revolute("a", damping=0.5, friction=0.1, armature=0.2, stiffness=3.0, rest_position=0.4)
+         .body("b", mass=2.0, inertia=0.1 * np.eye(3)).prismatic("c").body("d", mass=1.5, inertia=0.01 * np.eye(3))
+         .build())
+    np.testing.assert_array_equal(checked(r.damping, (2,)), [0.5, 0.0])
+    np.testing.assert_array_equal(checked(r.friction, (2,)), [0.1, 0.0])
+    np.testing.assert_array_equal(checked(r.armature, (2,)), [0.2, 0.0])
+    assert r.total_mass == 3.5
+    # -b qd - f_c sign(qd) - k (q - q_rest)
+    np.testing.assert_allclose(r.passive_torques([1.0, 0.0], [2.0, -1.0]), [-0.5 * 2 - 0.1 - 3.0 * 0.6, 0.0],
+                               rtol=0, atol=1e-15)
+    r.set_joint_dynamics("c", damping=1.0, friction=0.25)
+    np.testing.assert_array_equal(r.damping, [0.5, 1.0])
+    np.testing.assert_array_equal(r.friction, [0.1, 0.25])
+    np.testing.assert_array_equal(r.armature, [0.2, 0.0])  # untouched
+    np.testing.assert_array_equal(pickle.loads(pickle.dumps(r)).damping, [0.5, 1.0])
+    with pytest.raises(limbkin.ModelError, match='joint "a": damping must be finite and >= 0'):
+        r.set_joint_dynamics("a", damping=-1.0)
+    np.testing.assert_array_equal(r.damping, [0.5, 1.0])
+    with pytest.raises(KeyError, match='no joint named "x"'):  # a joint, not a frame
+        r.set_joint_dynamics("x", damping=1.0)
 
 
 # ------------------------------------------------------------------- model building

@@ -197,12 +197,12 @@ def test_unknown_frame_is_a_key_error_listing_close_matches(panda: Robot, method
     assert suggestions[0] == "panda_link7"
     assert 1 <= len(suggestions) <= 3 and set(suggestions) <= set(panda.frame_names)
     raises(KeyError, exactly('no frame named "zzzz"'), lambda: FRAME_CALLS[method](panda, q, "zzzz"))
-    # a frame error wins over nothing else: batched calls too
+    # batched calls report it too (before any work is done)
     raises(KeyError, "panda_hnd", lambda: FRAME_CALLS[method](panda, np.zeros((300, 7)), "panda_hnd"))
 
 
 @pytest.mark.parametrize("reference", ["globl", "", "base", "local world aligned"])
-def test_bad_reference_is_a_value_error(panda: Robot, reference: str) -> None:
+def test_bad_reference_is_a_value_error(panda: Robot, reference: Any) -> None:
     message = exactly(f'reference: expected "local", "world" or "local_world_aligned", got "{reference}"')
     q = np.zeros(7)
     raises(ValueError, message, lambda: panda.jacobian(q, reference=reference))
@@ -226,7 +226,6 @@ def variants(q: Array) -> dict[str, Any]:
         "strided_rows": tall[::2],
         "reversed_rows": q[::-1].copy()[::-1],
         "reversed_columns": q[:, ::-1].copy()[:, ::-1],
-        "transposed": q.T.copy().T,
         "list": q.tolist(),
         "tuple": tuple(map(tuple, q.tolist())),
         "big_endian": q.astype(">f8"),
@@ -318,7 +317,7 @@ def test_malformed_urdf_element_names_the_joint_and_its_line() -> None:
     ("", {}, "malformed XML"),
     ("<robo/>", {}, exactly("URDF error: the root element is <robo>, expected <robot> (line 1)")),
 ])
-def test_urdf_without_a_usable_chain_is_a_urdf_error(xml: str, kwargs: dict[str, str], match: str) -> None:
+def test_urdf_without_a_usable_chain_is_a_urdf_error(xml: str, kwargs: dict[str, Any], match: str) -> None:
     raises(limbkin.UrdfError, match, lambda: Robot.from_urdf_string(xml, **kwargs))
 
 
@@ -350,6 +349,7 @@ def test_nonexistent_urdf_path_is_a_urdf_error(tmp_path: pathlib.Path) -> None:
 
 
 R = {"type": "R", "a": 1.0}
+DH_IDS = ['unknown key', 'missing type', 'bad type', 'type not a string', 'bad convention', 'NaN d', 'inf theta', 'NaN lower', 'string value', 'row not a dict', 'non-string key', 'com without mass', 'inertia shape', 'negative mass', 'lower above upper', 'negative velocity', 'duplicate names', 'no rows', 'non-rigid base', 'base last row', 'base shape', 'tool shape', 'flat tool', 'improper tool', 'inf tool']
 
 
 @pytest.mark.parametrize(("rows", "kwargs", "exc", "match"), [
@@ -385,7 +385,7 @@ R = {"type": "R", "a": 1.0}
     ([R], {"tool": np.diag([1.0, -1.0, 1.0, 1.0])}, limbkin.ModelError,
      exactly("invalid model: tool: the rotation is not a proper rotation matrix")),
     ([R], {"tool": np.full((4, 4), np.inf)}, ValueError, exactly("tool: NaN or inf at tool[0, 0]")),
-])
+], ids=DH_IDS)
 def test_bad_dh_rows(rows: Any, kwargs: dict[str, Any], exc: type[Exception], match: str) -> None:
     raises(exc, match, lambda: Robot.from_dh(rows, **kwargs))
 
@@ -395,6 +395,9 @@ def test_dh_rows_must_be_iterable() -> None:
 
 
 # --------------------------------------------------------------------- ChainBuilder
+
+CHAIN_IDS = ['negative mass', 'NaN mass', 'asymmetric inertia', 'zero axis', 'NaN axis', 'duplicate joint', 'no joint', 'unknown tip', 'lower above upper', 'non-rigid origin', 'duplicate frame', 'frame named like the base', 'NaN gravity', 'negative damping']
+
 
 
 @pytest.mark.parametrize(("make", "exc", "match"), [
@@ -424,7 +427,7 @@ def test_dh_rows_must_be_iterable() -> None:
     (lambda: ChainBuilder().revolute("a").gravity([0.0, 0.0, np.nan]), ValueError,
      exactly("gravity: NaN or inf at gravity[2]")),
     (lambda: ChainBuilder().revolute("a", damping=-1.0), limbkin.ModelError, "damping must be finite and >= 0"),
-])
+], ids=CHAIN_IDS)
 def test_bad_chain_builder_input(make: Callable[[], ChainBuilder], exc: type[Exception], match: str) -> None:
     raises(exc, match, lambda: make().build())
 

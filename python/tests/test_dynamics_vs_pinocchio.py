@@ -48,6 +48,7 @@ from __future__ import annotations
 import copy
 import warnings
 from collections.abc import Callable, Mapping
+from typing import Literal
 
 import limbkin
 import numpy as np
@@ -63,10 +64,12 @@ B = 50  # batch size of the batched-vs-single checks
 RTOL = 1e-9  # max relative error vs Pinocchio
 ROUNDTRIP_TOL = 1e-10  # rnea(q, qd, aba(q, qd, tau)) == tau (relative)
 DISTINCT = 1e-6  # a wrong sign / transpose / frame must move the result by this much (relative)
-REFS = tuple(po.REFERENCES)  # "local", "world", "local_world_aligned"
+Reference = Literal["local", "world", "local_world_aligned"]
+REFS: tuple[Reference, ...] = ("local", "world", "local_world_aligned")
 SITES = ("tip", "middle", "tip+middle")
 
 Array = npt.NDArray[np.float64]
+Wrenches = dict[str, npt.ArrayLike]  # limbkin's f_ext
 
 #: largest relative error seen per (robot, quantity): filled by ``assert_rel`` for reports
 MAX_ERR: dict[tuple[str, str], float] = {}
@@ -138,7 +141,7 @@ class PinDyn:
         """Placement of frame ``fid`` in the base frame (after updateFramePlacements)."""
         return self.oMb.actInv(self.data.oMf[fid])
 
-    def fext(self, q: Array, wrenches: Mapping[str, Array], reference: str) -> pin.StdVec_Force:
+    def fext(self, q: Array, wrenches: Mapping[str, npt.ArrayLike], reference: str) -> pin.StdVec_Force:
         """Pinocchio's per-joint external forces (joint frames) for limbkin's ``f_ext``."""
         pin.framesForwardKinematics(self.model, self.data, self.q(q))
         out = pin.StdVec_Force()
@@ -305,7 +308,7 @@ def sites(entry: RobotEntry, robot: limbkin.Robot, pdyn: PinDyn) -> dict[str, st
     return {"tip": entry.tip, "middle": middle}
 
 
-def wrenches_at(site: str, sites: dict[str, str], states: States, i: int) -> dict[str, Array]:
+def wrenches_at(site: str, sites: dict[str, str], states: States, i: int) -> Wrenches:
     """limbkin's ``f_ext`` dict of state ``i`` for ``site`` ("tip", "middle", "tip+middle")."""
     return {sites[s]: states.W[s][i] for s in site.split("+")}
 
@@ -366,11 +369,13 @@ def test_oracle_universe_move_is_invisible(
 ) -> None:
     """The moved universe + rotated gravity is the same physics as the original model."""
     model = pin.Model(oracle.model)
-    model.gravity = pin.Motion(np.array([0.0, 0.0, -9.81]), np.zeros(3))  # oMb == I natively
     data = model.createData()
     pin.framesForwardKinematics(model, data, pin.neutral(model))
-    np.testing.assert_allclose(data.oMf[oracle.base_fid].rotation, np.eye(3), atol=1e-15)
+    r_native = data.oMf[oracle.base_fid].rotation  # the identity for today's catalogue
+    model.gravity = pin.Motion(r_native @ np.array([0.0, 0.0, -9.81]), np.zeros(3))
     tip = sites["tip"]
+    q_ref = states.Q2[0]
+    V0_ref = pin.computePotentialEnergy(model, data, oracle.to_pin_q(q_ref))
     for i in range(20):
         q, qd, qdd = states.Q[i], states.QD[i], states.QDD[i]
         w = states.W["tip"][i]
@@ -389,6 +394,9 @@ def test_oracle_universe_move_is_invisible(
         np.testing.assert_allclose(f1, f0, rtol=0, atol=1e-10 * max(1, np.abs(f0).max()))
         M0 = symmetrized(pin.crba(model, data, oracle.to_pin_q(q)))
         np.testing.assert_allclose(pdyn.mass_matrix(q), pdyn.mat(M0), rtol=0, atol=1e-12)
+        dV0 = pin.computePotentialEnergy(model, data, oracle.to_pin_q(q)) - V0_ref
+        dV1 = pdyn.potential(q) - pdyn.potential(q_ref)
+        assert abs(dV1 - dV0) <= 1e-10 * max(1.0, abs(dV0))
         # the three references of one physical wrench agree once mapped
         pin.framesForwardKinematics(pdyn.model, pdyn.data, pdyn.q(q))
         b_m_f = pdyn.b_m_f(pdyn.fid(tip))
@@ -435,7 +443,7 @@ def test_rnea_f_ext(
     states: States,
     sites: dict[str, str],
     site: str,
-    reference: str,
+    reference: Reference,
 ) -> None:
     n, S = robot.dof, states
 
@@ -445,8 +453,8 @@ def test_rnea_f_ext(
             robot.rnea(S.Q[i], S.QD[i], S.QDD[i], f_ext=f_ext, f_ext_reference=reference), (n,)
         )
 
-    def theirs(i: int, ref: str = reference, sign: float = 1.0) -> Array:
-        f_ext = {k: sign * v for k, v in wrenches_at(site, sites, S, i).items()}
+    def theirs(i: int, ref: Reference = reference, sign: float = 1.0) -> Array:
+        f_ext = {k: sign * np.asarray(v) for k, v in wrenches_at(site, sites, S, i).items()}
         return pdyn.rnea(S.Q[i], S.QD[i], S.QDD[i], pdyn.fext(S.Q[i], f_ext, ref))
 
     want = stacked(theirs)
@@ -468,7 +476,7 @@ def test_rnea_f_ext_batched(
 ) -> None:
     """(B, 6) wrenches with a (B, dof) batch equal the single calls."""
     S = states
-    f_ext = {sites["tip"]: S.W["tip"][:B], sites["middle"]: S.W["middle"][:B]}
+    f_ext: Wrenches = {sites["tip"]: S.W["tip"][:B], sites["middle"]: S.W["middle"][:B]}
     for ref in REFS:
         batch = checked(
             robot.rnea(S.Q[:B], S.QD[:B], S.QDD[:B], f_ext=f_ext, f_ext_reference=ref),
@@ -517,7 +525,7 @@ def test_static_torques(
     pdyn: PinDyn,
     states: States,
     sites: dict[str, str],
-    reference: str,
+    reference: Reference,
 ) -> None:
     S, n = states, robot.dof
     site = "tip+middle"
@@ -557,7 +565,8 @@ def test_mass_matrix(entry: RobotEntry, robot: limbkin.Robot, pdyn: PinDyn, stat
 
 @pytest.mark.parametrize("method", ("aba", "cholesky"))
 def test_minv(
-    entry: RobotEntry, robot: limbkin.Robot, pdyn: PinDyn, states: States, method: str
+    entry: RobotEntry, robot: limbkin.Robot, pdyn: PinDyn, states: States,
+    method: Literal["aba", "cholesky"],
 ) -> None:
     S, n = states, robot.dof
     got = stacked(lambda i: checked(robot.minv(S.Q[i], method=method), (n, n)))
@@ -607,7 +616,7 @@ def test_aba_f_ext(
     pdyn: PinDyn,
     states: States,
     sites: dict[str, str],
-    reference: str,
+    reference: Reference,
 ) -> None:
     S, n, site = states, robot.dof, "tip+middle"
     got = stacked(
@@ -670,7 +679,7 @@ def test_potential_energy(
 
 @pytest.mark.parametrize("reference", REFS)
 def test_joint_reaction_wrenches(
-    entry: RobotEntry, robot: limbkin.Robot, pdyn: PinDyn, states: States, reference: str
+    entry: RobotEntry, robot: limbkin.Robot, pdyn: PinDyn, states: States, reference: Reference
 ) -> None:
     S, n = states, robot.dof
     got = stacked(
@@ -679,7 +688,7 @@ def test_joint_reaction_wrenches(
         )
     )
 
-    def theirs(i: int, ref: str = reference) -> Array:
+    def theirs(i: int, ref: Reference = reference) -> Array:
         pdyn.rnea(S.Q[i], S.QD[i], S.QDD[i])
         return pdyn.joint_wrenches(S.Q[i], ref)
 
@@ -699,7 +708,7 @@ def test_joint_reaction_wrenches_f_ext(
     pdyn: PinDyn,
     states: States,
     sites: dict[str, str],
-    reference: str,
+    reference: Reference,
 ) -> None:
     """Wrenches given in ``reference``, joint wrenches returned in "local"."""
     S, n, site = states, robot.dof, "tip+middle"

@@ -312,3 +312,107 @@ fn joint_reaction_wrenches_hold_the_weight_of_the_subtree() {
         }
     }
 }
+
+#[test]
+fn forward_dynamics_adds_the_passive_joint_forces() {
+    use limbkin_core::algo::aba::forward_dynamics;
+    use limbkin_core::algo::passive::passive_torques;
+    let model = crate::common::ur5(); // the URDF gives damping 0.1 on the first three joints
+    assert_eq!(model.joints()[0].damping, 0.1);
+    assert_eq!(model.joints()[5].damping, 0.0);
+    let mut ws = Workspace::new(&model);
+    let mut rng = Rng::new(29);
+    for _ in 0..20 {
+        let (q, qd, tau) = (
+            rng.configuration(&model),
+            rng.vector(6, 2.0),
+            rng.vector(6, 10.0),
+        );
+        let mut passive = vec![0.0; 6];
+        passive_torques(&model, &q, &qd, &mut passive).unwrap();
+        assert!((passive[0] + 0.1 * qd[0]).abs() < 1e-15);
+        let total: Vec<f64> = tau.iter().zip(&passive).map(|(a, b)| a + b).collect();
+        let expected = aba(&model, &mut ws, &q, &qd, &total, &[]).unwrap().clone();
+        let got = forward_dynamics(&model, &mut ws, &q, &qd, &tau, &[]).unwrap();
+        assert!((got - expected).amax() < EXACT);
+    }
+}
+
+/// A 40-joint chain (more than the 32 the design must support), mixed joint kinds and axes.
+fn long_chain() -> Model<f64> {
+    use limbkin_core::spatial::rotation::rpy_to_matrix;
+    use limbkin_core::{ChainBuilder, Inertia, JointKind, SE3};
+    let mut rng = Rng::new(40);
+    let mut b = ChainBuilder::new();
+    for k in 0..40 {
+        let placement = SE3::new(
+            rpy_to_matrix(
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+            ),
+            Vector3::new(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), 0.1),
+        );
+        let axis = Vector3::new(
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+        );
+        let kind = if k % 5 == 3 {
+            JointKind::Prismatic
+        } else {
+            JointKind::Revolute
+        };
+        let inertia = Inertia::new(
+            0.5,
+            Vector3::new(0.02, 0.0, 0.05),
+            nalgebra::Matrix3::from_diagonal(&Vector3::new(0.01, 0.012, 0.008)),
+        );
+        b = b
+            .joint(&format!("j{k}"), kind, placement, axis)
+            .body(&format!("l{k}"), inertia);
+    }
+    b.build().unwrap()
+}
+
+#[test]
+fn a_forty_joint_chain_works_end_to_end() {
+    let model = long_chain();
+    assert_eq!(model.dof(), 40);
+    let mut ws = Workspace::new(&model);
+    let mut rng = Rng::new(41);
+    let (q, qd, tau) = (
+        rng.vector(40, 1.0),
+        rng.vector(40, 1.0),
+        rng.vector(40, 1.0),
+    );
+    let qdd = aba(&model, &mut ws, &q, &qd, &tau, &[]).unwrap().clone();
+    let back = rnea(&model, &mut ws, &q, &qd, qdd.as_slice(), &[]).unwrap();
+    assert!((back - dv(&tau)).amax() < 1e-8);
+    let a = minv(&model, &mut ws, &q).unwrap().clone();
+    let m = crba(&model, &mut ws, &q).unwrap().clone();
+    assert!((&m * &a - DMatrix::identity(40, 40)).amax() < 1e-8);
+    // the tip Jacobian against finite differences of the tip position
+    let j = frame_jacobian(
+        &model,
+        &mut ws,
+        &q,
+        model.tip(),
+        Reference::LocalWorldAligned,
+    )
+    .unwrap()
+    .clone();
+    for i in 0..40 {
+        let (mut qp, mut qm) = (q.clone(), q.clone());
+        qp[i] += FD_STEP;
+        qm[i] -= FD_STEP;
+        let pp = limbkin_core::algo::kinematics::frame_placement(&model, &mut ws, &qp, model.tip())
+            .unwrap()
+            .translation;
+        let pm = limbkin_core::algo::kinematics::frame_placement(&model, &mut ws, &qm, model.tip())
+            .unwrap()
+            .translation;
+        let fd = (pp - pm) / (2.0 * FD_STEP);
+        assert!((fd - j.fixed_view::<3, 1>(0, i)).amax() < 1e-7);
+    }
+}

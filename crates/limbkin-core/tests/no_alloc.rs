@@ -2,7 +2,7 @@
 #![allow(unsafe_code)] // a global allocator is unsafe by nature
 
 use crate::common::{panda, Rng};
-use limbkin_core::algo::aba::{aba, minv};
+use limbkin_core::algo::aba::{aba, forward_dynamics, minv};
 use limbkin_core::algo::cholesky::minv_cholesky;
 use limbkin_core::algo::coriolis::{coriolis_matrix, lagrange_torques};
 use limbkin_core::algo::crba::crba;
@@ -118,6 +118,7 @@ fn no_algorithm_allocates_on_a_seven_joint_model() {
             coriolis_matrix(&model, &mut ws, &q, &qd).unwrap();
             lagrange_torques(&model, &mut ws, &q, &qd, &qd).unwrap();
             aba(&model, &mut ws, &q, &qd, &qd, &f).unwrap();
+            forward_dynamics(&model, &mut ws, &q, &qd, &qd, &f).unwrap();
             kinetic_energy(&model, &mut ws, &q, &qd).unwrap();
             kinetic_energy_per_body(&model, &mut ws, &q, &qd, &mut per_body).unwrap();
             potential_energy(&model, &mut ws, &q).unwrap();

@@ -7,7 +7,7 @@
 
 use crate::errors::IntoPy;
 use crate::robot::{reference, Robot};
-use limbkin_core::algo::aba::{aba, minv};
+use limbkin_core::algo::aba::{aba, forward_dynamics, minv};
 use limbkin_core::algo::cholesky::minv_cholesky;
 use limbkin_core::algo::coriolis::{coriolis_matrix, lagrange_torques};
 use limbkin_core::algo::crba::crba;
@@ -264,7 +264,8 @@ impl Robot {
     /// aba(q, qd, tau, f_ext=None, f_ext_reference="local", out=None) -> (dof,) or (B, dof)
     ///
     /// Forward dynamics q̈ = M⁻¹ (τ − h + Σ Jᵀ f_ext) by the articulated-body algorithm
-    /// (rigid bodies and armature; see `passive_torques` for damping, friction, springs).
+    /// (rigid bodies and armature, as Pinocchio's aba; `forward_dynamics` adds the joints'
+    /// damping, friction and springs).
     #[pyo3(signature = (q, qd, tau, f_ext=None, f_ext_reference="local", out=None))]
     fn aba<'py>(
         &self,
@@ -291,7 +292,10 @@ impl Robot {
         )
     }
 
-    /// forward_dynamics(q, qd, tau, f_ext=None, f_ext_reference="local", out=None): alias of `aba`.
+    /// forward_dynamics(q, qd, tau, f_ext=None, f_ext_reference="local", out=None) -> (dof,) or (B, dof)
+    ///
+    /// `aba` plus the joints' passive forces (damping, Coulomb friction, springs) when the
+    /// model has them: q̈ = M⁻¹ (τ + τ_passive − h + Σ Jᵀ f_ext). Equals `aba` otherwise.
     #[pyo3(signature = (q, qd, tau, f_ext=None, f_ext_reference="local", out=None))]
     fn forward_dynamics<'py>(
         &self,
@@ -303,7 +307,19 @@ impl Robot {
         f_ext_reference: &str,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        self.aba(py, q, qd, tau, f_ext, f_ext_reference, out)
+        let w = self.wrenches(f_ext, f_ext_reference)?;
+        self.per_row(
+            py,
+            q,
+            &[(qd, "qd"), (tau, "tau")],
+            w.as_ref(),
+            &[self.model.dof()],
+            out,
+            |m, ws, x, row| {
+                row.copy_from_slice(forward_dynamics(m, ws, x.q, x.a, x.b, x.f_ext)?.as_slice());
+                Ok(())
+            },
+        )
     }
 
     /// joint_reaction_wrenches(q, qd, qdd, f_ext=None, f_ext_reference="local", reference="local", out=None)

@@ -6,6 +6,7 @@ mod convert;
 mod dynamics;
 mod errors;
 mod robot;
+mod rotations;
 mod simulate;
 mod spec;
 
@@ -16,6 +17,10 @@ use pyo3::prelude::*;
 fn _limbkin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<robot::Robot>()?;
+    m.add_function(wrap_pyfunction!(rotations::rotation_to_rpy, m)?)?;
+    m.add_function(wrap_pyfunction!(rotations::rotation_to_quaternion, m)?)?;
+    m.add_function(wrap_pyfunction!(rotations::rpy_to_rotation, m)?)?;
+    m.add_function(wrap_pyfunction!(rotations::quaternion_to_rotation, m)?)?;
     errors::register(m)?;
     Ok(())
 }

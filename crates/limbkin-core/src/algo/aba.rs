@@ -86,7 +86,8 @@ pub(crate) fn aba_unchecked<T: Real>(
 
 /// Forward dynamics by the articulated-body algorithm: the accelerations `q̈` produced by
 /// the joint torques `tau` and the external wrenches (rigid bodies plus armature, as
-/// Pinocchio's `aba`). Writes `ws.qdd` and returns it.
+/// Pinocchio's `aba`; joint damping, friction and springs are added by
+/// [`forward_dynamics`]). Writes `ws.qdd` and returns it.
 ///
 /// # Example: inverse of RNEA
 /// ```
@@ -105,7 +106,7 @@ pub(crate) fn aba_unchecked<T: Real>(
 /// let back = rnea(&model, &mut ws, &q, &qd, qdd.as_slice(), &[]).unwrap();
 /// assert!((back[0] - 0.5).abs() < 1e-12 && (back[1] + 0.2).abs() < 1e-12);
 /// ```
-#[doc(alias = "forward_dynamics")]
+#[doc(alias = "FDab")]
 pub fn aba<'w, T: Real>(
     model: &Model<T>,
     ws: &'w mut Workspace<T>,
@@ -119,6 +120,30 @@ pub fn aba<'w, T: Real>(
     check_vector("qd", qd, n)?;
     check_vector("tau", tau, n)?;
     aba_unchecked(model, ws, q, qd, tau, f_ext, None)?;
+    Ok(&ws.qdd)
+}
+
+/// Forward dynamics of the real joints: [`aba`] with the joints' passive forces (viscous
+/// damping, Coulomb friction, springs; see [`passive_torques`](super::passive::passive_torques))
+/// added to `tau`: `q̈ = M⁻¹ (τ + τ_passive(q, q̇) − h + Σ Jᵀ f_ext)`. Equals [`aba`] when
+/// the model has no passive forces. Writes `ws.qdd` and returns it.
+pub fn forward_dynamics<'w, T: Real>(
+    model: &Model<T>,
+    ws: &'w mut Workspace<T>,
+    q: &[T],
+    qd: &[T],
+    tau: &[T],
+    f_ext: &[ExternalWrench<T>],
+) -> Result<&'w DVector<T>> {
+    let n = model.dof();
+    check_vector("q", q, n)?;
+    check_vector("qd", qd, n)?;
+    check_vector("tau", tau, n)?;
+    let mut passive = core::mem::replace(&mut ws.tmp2, DVector::zeros(0));
+    let result = super::passive::passive_torques(model, q, qd, passive.as_mut_slice())
+        .and_then(|_| aba_unchecked(model, ws, q, qd, tau, f_ext, Some(&passive)));
+    ws.tmp2 = passive;
+    result?;
     Ok(&ws.qdd)
 }
 
