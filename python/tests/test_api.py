@@ -1,9 +1,10 @@
 """The documented Python API of ``limbkin.Robot`` and ``limbkin.ChainBuilder``.
 
-Properties, shapes and ``out=`` arrays of every kinematics method, batched calls equal
-to single calls bit for bit (serial and parallel paths), configurations, pickling and
-multiprocessing, thread safety, the lecture's arms from ChainBuilder and DH tables,
-and the doubtful-inertia warning / strict mode.
+Properties, shapes and ``out=`` arrays of every kinematics (and dynamics) method,
+batched calls equal to single calls bit for bit (serial and parallel paths),
+configurations, pickling and multiprocessing, thread safety, the lecture's arms from
+ChainBuilder and DH tables, and the doubtful-inertia warning / strict mode. Values are
+checked against closed forms here; ``test_vs_pinocchio.py`` compares with Pinocchio.
 """
 
 from __future__ import annotations

@@ -247,7 +247,8 @@ def test_layouts_give_exactly_the_float64_results(panda: Robot, batch: tuple[Arr
     assert np.array_equal(np.asarray(vq, dtype=np.float64), q)
     assert np.array_equal(call(lambda: panda.fk(vq)), panda.fk(q))
     assert np.array_equal(call(lambda: panda.fk_all(vq)), panda.fk_all(q))
-    assert np.array_equal(call(lambda: panda.jacobian(vq, frame="panda_link5")), panda.jacobian(q, frame="panda_link5"))
+    assert np.array_equal(call(lambda: panda.jacobian(vq, frame="panda_link5")),
+                          panda.jacobian(q, frame="panda_link5"))
     assert np.array_equal(call(lambda: panda.jacobian_dot(vq, vqd)), panda.jacobian_dot(q, qd))
     assert np.array_equal(call(lambda: panda.analytic_jacobian(vq)), panda.analytic_jacobian(q))
     assert np.array_equal(call(lambda: panda.within_limits(vq)), panda.within_limits(q))
@@ -310,7 +311,8 @@ def test_malformed_urdf_element_names_the_joint_and_its_line() -> None:
     (URDF, {"base": "l2", "tip": "l1"}, exactly('URDF error: tip link "l1" is not below base link "l2"')),
     (edited('type="revolute">\n    <parent link="l1"/>', 'type="floating">\n    <parent link="l1"/>'), {},
      rf'at joint "j2" \(line {J2_LINE}\): joint type Floating is not supported on a serial chain'),
-    (edited('<axis xyz="0 1 0"/>', '<axis xyz="0 0 0"/>'), {}, rf'at joint "j2" \(line {J2_LINE}\): the joint axis is zero'),
+    (edited('<axis xyz="0 1 0"/>', '<axis xyz="0 0 0"/>'), {},
+     rf'at joint "j2" \(line {J2_LINE}\): the joint axis is zero'),
     (edited('<link name="l2"/>', '<link name="l1"/>'), {}, r'at link "l1".*duplicate link name'),
     (edited('<parent link="l1"/><child link="l2"/>', '<parent link="l1"/><child link="l1"/>'), {},
      'is the child of two joints|several root links'),
@@ -324,8 +326,8 @@ def test_urdf_without_a_usable_chain_is_a_urdf_error(xml: str, kwargs: dict[str,
 def test_invalid_urdf_values_are_model_errors_with_the_line() -> None:
     xml = edited('<limit lower="-1" upper="1" effort="10" velocity="2"/>\n  </joint>\n</robot>',
                  '<limit lower="1" upper="-1" effort="10" velocity="2"/>\n  </joint>\n</robot>')
-    raises(limbkin.ModelError, exactly(f'invalid model: joint "j2": lower limit is above the upper limit (line {J2_LINE})'),
-           lambda: Robot.from_urdf_string(xml))
+    message = f'invalid model: joint "j2": lower limit is above the upper limit (line {J2_LINE})'
+    raises(limbkin.ModelError, exactly(message), lambda: Robot.from_urdf_string(xml))
     heavy = edited('<link name="l2"/>', '<link name="l2"><inertial><mass value="-1"/>'
                    '<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>')
     raises(limbkin.ModelError, exactly('invalid model: link "l2": negative mass (line 4)'),
@@ -349,43 +351,52 @@ def test_nonexistent_urdf_path_is_a_urdf_error(tmp_path: pathlib.Path) -> None:
 
 
 R = {"type": "R", "a": 1.0}
-DH_IDS = ['unknown key', 'missing type', 'bad type', 'type not a string', 'bad convention', 'NaN d', 'inf theta', 'NaN lower', 'string value', 'row not a dict', 'non-string key', 'com without mass', 'inertia shape', 'negative mass', 'lower above upper', 'negative velocity', 'duplicate names', 'no rows', 'non-rigid base', 'base last row', 'base shape', 'tool shape', 'flat tool', 'improper tool', 'inf tool']
+P = pytest.param
+IMPROPER = "the rotation is not a proper rotation matrix"
 
 
 @pytest.mark.parametrize(("rows", "kwargs", "exc", "match"), [
-    ([R, {"type": "R", "alpah": 0.5}], {}, ValueError, r'^rows\[1\]: unknown key "alpah" \(allowed: type, a, alpha, d,'),
-    ([{"a": 1.0}], {}, ValueError, exactly('rows[0]: missing key "type" ("R" or "P")')),
-    ([{"type": "X"}], {}, ValueError, exactly('rows[0]: type must be "R" or "P" (revolute/prismatic), got "X"')),
-    ([{"type": 1}], {}, TypeError, exactly("rows[0]: type must be a string")),
-    ([R], {"convention": "denavit"}, ValueError,
-     exactly('convention: expected "standard" or "modified", got "denavit"')),
-    ([{"type": "R", "d": float("nan")}], {}, ValueError, exactly("rows[0]: d is NaN")),
-    ([R, {"type": "P", "theta": float("inf")}], {}, ValueError, exactly("rows[1]: theta must be finite")),
-    ([{"type": "R", "lower": float("nan")}], {}, ValueError, exactly("rows[0]: lower is NaN")),
-    ([{"type": "R", "a": "1.0"}], {}, TypeError, exactly("rows[0]: a must be a number")),
-    ([R, [("type", "R")]], {}, TypeError, exactly("rows[1]: expected a dict")),
-    ([{"type": "R", 3: 1.0}], {}, TypeError, exactly("rows[0]: keys must be strings")),
-    ([{"type": "R", "com": [0, 0, 0]}], {}, ValueError, exactly("rows[0]: com and inertia need a mass")),
-    ([{"type": "R", "mass": 1.0, "inertia": np.eye(3)[:2]}], {}, ValueError,
-     exactly("rows[0]: inertia: expected shape (3, 3), got (2, 3)")),
-    ([{"type": "R", "mass": -1.0}], {}, limbkin.ModelError, exactly('invalid model: link "link1": negative mass')),
-    ([{"type": "R", "lower": 1.0, "upper": 0.0}], {}, limbkin.ModelError,
-     exactly('invalid model: joint "joint1": lower limit is above the upper limit')),
-    ([{"type": "R", "velocity": -1.0}], {}, limbkin.ModelError, "velocity and effort limits must be >= 0"),
-    ([{"type": "R", "name": "j"}, {"type": "R", "name": "j"}], {}, limbkin.ModelError,
-     exactly('invalid model: duplicate joint name "j"')),
-    ([], {}, limbkin.ModelError, exactly("invalid model: the chain has no movable joint")),
-    ([R], {"base": np.diag([2.0, 2.0, 2.0, 1.0])}, limbkin.ModelError,
-     r"\bbase\b.*the rotation is not a proper rotation matrix"),
-    ([R], {"base": 2 * np.eye(4)}, ValueError,
-     exactly("base: the last row of a homogeneous transform must be [0, 0, 0, 1]")),
-    ([R], {"base": np.eye(4)[:3]}, ValueError, exactly("base: expected shape (4, 4), got (3, 4)")),
-    ([R], {"tool": np.eye(3)}, ValueError, exactly("tool: expected shape (4, 4), got (3, 3)")),
-    ([R], {"tool": np.eye(4).ravel()}, ValueError, exactly("tool: expected shape (4, 4), got (16,)")),
-    ([R], {"tool": np.diag([1.0, -1.0, 1.0, 1.0])}, limbkin.ModelError,
-     exactly("invalid model: tool: the rotation is not a proper rotation matrix")),
-    ([R], {"tool": np.full((4, 4), np.inf)}, ValueError, exactly("tool: NaN or inf at tool[0, 0]")),
-], ids=DH_IDS)
+    P([R, {"type": "R", "alpah": 0.5}], {}, ValueError,
+      r'^rows\[1\]: unknown key "alpah" \(allowed: type, a, alpha, d,', id="unknown key"),
+    P([{"a": 1.0}], {}, ValueError, exactly('rows[0]: missing key "type" ("R" or "P")'), id="missing type"),
+    P([{"type": "X"}], {}, ValueError,
+      exactly('rows[0]: type must be "R" or "P" (revolute/prismatic), got "X"'), id="bad type"),
+    P([{"type": 1}], {}, TypeError, exactly("rows[0]: type must be a string"), id="type not a string"),
+    P([R], {"convention": "denavit"}, ValueError,
+      exactly('convention: expected "standard" or "modified", got "denavit"'), id="bad convention"),
+    P([{"type": "R", "d": float("nan")}], {}, ValueError, exactly("rows[0]: d is NaN"), id="NaN d"),
+    P([R, {"type": "P", "theta": float("inf")}], {}, ValueError, exactly("rows[1]: theta must be finite"),
+      id="inf theta"),
+    P([{"type": "R", "lower": float("nan")}], {}, ValueError, exactly("rows[0]: lower is NaN"), id="NaN lower"),
+    P([{"type": "R", "a": "1.0"}], {}, TypeError, exactly("rows[0]: a must be a number"), id="string value"),
+    P([R, [("type", "R")]], {}, TypeError, exactly("rows[1]: expected a dict"), id="row not a dict"),
+    P([{"type": "R", 3: 1.0}], {}, TypeError, exactly("rows[0]: keys must be strings"), id="non-string key"),
+    P([{"type": "R", "com": [0, 0, 0]}], {}, ValueError, exactly("rows[0]: com and inertia need a mass"),
+      id="com without mass"),
+    P([{"type": "R", "mass": 1.0, "inertia": np.eye(3)[:2]}], {}, ValueError,
+      exactly("rows[0]: inertia: expected shape (3, 3), got (2, 3)"), id="inertia shape"),
+    P([{"type": "R", "mass": -1.0}], {}, limbkin.ModelError, exactly('invalid model: link "link1": negative mass'),
+      id="negative mass"),
+    P([{"type": "R", "lower": 1.0, "upper": 0.0}], {}, limbkin.ModelError,
+      exactly('invalid model: joint "joint1": lower limit is above the upper limit'), id="lower above upper"),
+    P([{"type": "R", "velocity": -1.0}], {}, limbkin.ModelError, "velocity and effort limits must be >= 0",
+      id="negative velocity"),
+    P([{"type": "R", "name": "j"}, {"type": "R", "name": "j"}], {}, limbkin.ModelError,
+      exactly('invalid model: duplicate joint name "j"'), id="duplicate names"),
+    P([], {}, limbkin.ModelError, exactly("invalid model: the chain has no movable joint"), id="no rows"),
+    # the error must name the argument the user passed, not an internal joint placement
+    P([R], {"base": np.diag([2.0, 2.0, 2.0, 1.0])}, limbkin.ModelError, exactly(f"invalid model: base: {IMPROPER}"),
+      id="non-rigid base"),
+    P([R], {"base": 2 * np.eye(4)}, ValueError,
+      exactly("base: the last row of a homogeneous transform must be [0, 0, 0, 1]"), id="base last row"),
+    P([R], {"base": np.eye(4)[:3]}, ValueError, exactly("base: expected shape (4, 4), got (3, 4)"), id="base shape"),
+    P([R], {"tool": np.eye(3)}, ValueError, exactly("tool: expected shape (4, 4), got (3, 3)"), id="tool shape"),
+    P([R], {"tool": np.eye(4).ravel()}, ValueError, exactly("tool: expected shape (4, 4), got (16,)"),
+      id="flat tool"),
+    P([R], {"tool": np.diag([1.0, -1.0, 1.0, 1.0])}, limbkin.ModelError, exactly(f"invalid model: tool: {IMPROPER}"),
+      id="improper tool"),
+    P([R], {"tool": np.full((4, 4), np.inf)}, ValueError, exactly("tool: NaN or inf at tool[0, 0]"), id="inf tool"),
+])
 def test_bad_dh_rows(rows: Any, kwargs: dict[str, Any], exc: type[Exception], match: str) -> None:
     raises(exc, match, lambda: Robot.from_dh(rows, **kwargs))
 
@@ -396,38 +407,41 @@ def test_dh_rows_must_be_iterable() -> None:
 
 # --------------------------------------------------------------------- ChainBuilder
 
-CHAIN_IDS = ['negative mass', 'NaN mass', 'asymmetric inertia', 'zero axis', 'NaN axis', 'duplicate joint', 'no joint', 'unknown tip', 'lower above upper', 'non-rigid origin', 'duplicate frame', 'frame named like the base', 'NaN gravity', 'negative damping']
 
+def chain() -> ChainBuilder:
+    return ChainBuilder().revolute("a")
 
 
 @pytest.mark.parametrize(("make", "exc", "match"), [
-    (lambda: ChainBuilder().revolute("a").body("b", mass=-1.0), limbkin.ModelError,
-     exactly('invalid model: link "b": negative mass')),
-    (lambda: ChainBuilder().revolute("a").body("b", mass=float("nan")), ValueError, exactly("bodies[0]: mass is NaN")),
-    (lambda: ChainBuilder().revolute("a").body("b", mass=1.0, inertia=[[1, 2, 0], [0, 1, 0], [0, 0, 1]]),
-     limbkin.ModelError, exactly('invalid model: link "b": rotational inertia is not symmetric')),
-    (lambda: ChainBuilder().revolute("a", axis=(0, 0, 0)), limbkin.ModelError,
-     exactly('invalid model: joint "a": the axis is zero')),
-    (lambda: ChainBuilder().revolute("a", axis=(0, np.nan, 1)), ValueError,
-     exactly("joints[0]: axis: NaN or inf at joints[0]: axis[1]")),
-    (lambda: ChainBuilder().revolute("a").prismatic("a"), limbkin.ModelError,
-     exactly('invalid model: duplicate joint name "a"')),
-    (lambda: ChainBuilder(), limbkin.ModelError, exactly("invalid model: the chain has no movable joint")),
-    (lambda: ChainBuilder().revolute("a").tip("nope"), limbkin.ModelError,
-     exactly('invalid model: tip frame "nope" does not exist')),
-    (lambda: ChainBuilder().revolute("a", lower=1.0, upper=0.0), limbkin.ModelError,
-     exactly('invalid model: joint "a": lower limit is above the upper limit')),
-    (lambda: ChainBuilder().revolute("a", origin=np.diag([1.0, 1.0, 3.0, 1.0])), limbkin.ModelError,
-     exactly('invalid model: joint "a" placement: the rotation is not a proper rotation matrix')),
-    (lambda: ChainBuilder().revolute("a").frame("f").frame("f"), limbkin.ModelError,
-     exactly('invalid model: duplicate frame name "f"')),
+    P(lambda: chain().body("b", mass=-1.0), limbkin.ModelError, exactly('invalid model: link "b": negative mass'),
+      id="negative mass"),
+    P(lambda: chain().body("b", mass=float("nan")), ValueError, exactly("bodies[0]: mass is NaN"), id="NaN mass"),
+    P(lambda: chain().body("b", mass=1.0, inertia=[[1, 2, 0], [0, 1, 0], [0, 0, 1]]), limbkin.ModelError,
+      exactly('invalid model: link "b": rotational inertia is not symmetric'), id="asymmetric inertia"),
+    P(lambda: ChainBuilder().revolute("a", axis=(0, 0, 0)), limbkin.ModelError,
+      exactly('invalid model: joint "a": the axis is zero'), id="zero axis"),
+    P(lambda: ChainBuilder().revolute("a", axis=(0, np.nan, 1)), ValueError,
+      exactly("joints[0]: axis: NaN or inf at joints[0]: axis[1]"), id="NaN axis"),
+    P(lambda: chain().prismatic("a"), limbkin.ModelError, exactly('invalid model: duplicate joint name "a"'),
+      id="duplicate joint"),
+    P(lambda: ChainBuilder(), limbkin.ModelError, exactly("invalid model: the chain has no movable joint"),
+      id="no joint"),
+    P(lambda: chain().tip("nope"), limbkin.ModelError, exactly('invalid model: tip frame "nope" does not exist'),
+      id="unknown tip"),
+    P(lambda: ChainBuilder().revolute("a", lower=1.0, upper=0.0), limbkin.ModelError,
+      exactly('invalid model: joint "a": lower limit is above the upper limit'), id="lower above upper"),
+    P(lambda: ChainBuilder().revolute("a", origin=np.diag([1.0, 1.0, 3.0, 1.0])), limbkin.ModelError,
+      exactly(f'invalid model: joint "a" placement: {IMPROPER}'), id="non-rigid origin"),
+    P(lambda: chain().frame("f").frame("f"), limbkin.ModelError, exactly('invalid model: duplicate frame name "f"'),
+      id="duplicate frame"),
     # a user frame must not silently replace the base frame everything is expressed in
-    (lambda: ChainBuilder().revolute("a").frame("base", origin=np.diag([1.0, 1.0, 1.0, 1.0])), limbkin.ModelError,
-     exactly('invalid model: duplicate frame name "base"')),
-    (lambda: ChainBuilder().revolute("a").gravity([0.0, 0.0, np.nan]), ValueError,
-     exactly("gravity: NaN or inf at gravity[2]")),
-    (lambda: ChainBuilder().revolute("a", damping=-1.0), limbkin.ModelError, "damping must be finite and >= 0"),
-], ids=CHAIN_IDS)
+    P(lambda: chain().frame("base", origin=np.eye(4)), limbkin.ModelError,
+      exactly('invalid model: duplicate frame name "base"'), id="frame named like the base"),
+    P(lambda: chain().gravity([0.0, 0.0, np.nan]), ValueError, exactly("gravity: NaN or inf at gravity[2]"),
+      id="NaN gravity"),
+    P(lambda: ChainBuilder().revolute("a", damping=-1.0), limbkin.ModelError,
+      exactly('invalid model: joint "a": damping must be finite and >= 0'), id="negative damping"),
+])
 def test_bad_chain_builder_input(make: Callable[[], ChainBuilder], exc: type[Exception], match: str) -> None:
     raises(exc, match, lambda: make().build())
 

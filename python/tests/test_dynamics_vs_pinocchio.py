@@ -2,10 +2,11 @@
 
 For each chain of ``robots_catalog.CATALOG`` and each algorithm -- RNEA (with and
 without external wrenches in the three references), gravity / nonlinear / static
-torques, CRBA, M^-1 (ABA-based and Cholesky), the Coriolis matrix, ABA, kinetic and
-potential energy, joint reaction wrenches, total mass and the batched forms -- ``N``
-random states (q within the limits, qd and qdd in [-2, 2], tau in [-10, 10], random
-wrenches) are compared with Pinocchio on the reduced model of ``pin_oracle.py``.
+torques, CRBA, M^-1 (ABA-based and Cholesky), the Coriolis matrix, ABA (and
+``forward_dynamics`` = ABA + the URDF joints' damping/friction), kinetic and potential
+energy, joint reaction wrenches, total mass and the batched forms -- ``N`` random states
+(q within the limits, qd and qdd in [-2, 2], tau in [-10, 10], random wrenches) are
+compared with Pinocchio on the reduced model of ``pin_oracle.py``.
 
 Errors are RELATIVE: per state, ``max|got - want| / max(1, max|want|)`` must stay
 below ``RTOL`` (energies: the same with the scalar).  Shapes and dtypes are asserted
@@ -112,7 +113,8 @@ class PinDyn:
         self.set_gravity(gravity_base)
         # our q index -> Pinocchio velocity index (identity for the reduced models, but generic)
         self.cols = np.array([self.model.joints[j].idx_v for j in chain.joint_ids])
-        self.moving_mass = float(sum(self.model.inertias[j].mass for j in range(1, self.model.njoints)))
+        inertias = self.model.inertias
+        self.moving_mass = float(sum(inertias[j].mass for j in range(1, self.model.njoints)))
 
     def set_gravity(self, gravity_base: Array) -> None:
         """Pinocchio's gravity := our base-frame gravity expressed in Pinocchio's universe."""
@@ -141,7 +143,9 @@ class PinDyn:
         """Placement of frame ``fid`` in the base frame (after updateFramePlacements)."""
         return self.oMb.actInv(self.data.oMf[fid])
 
-    def fext(self, q: Array, wrenches: Mapping[str, npt.ArrayLike], reference: str) -> pin.StdVec_Force:
+    def fext(
+        self, q: Array, wrenches: Mapping[str, npt.ArrayLike], reference: str
+    ) -> pin.StdVec_Force:
         """Pinocchio's per-joint external forces (joint frames) for limbkin's ``f_ext``."""
         pin.framesForwardKinematics(self.model, self.data, self.q(q))
         out = pin.StdVec_Force()
@@ -352,7 +356,7 @@ def assert_rel(
 
 
 def assert_distinct(want: Array, wrong: Array, what: str) -> None:
-    """The oracle tells ``want`` apart from a plausible mistake ``wrong`` (sign, transpose, frame)."""
+    """The oracle tells ``want`` from a plausible mistake ``wrong`` (sign, transpose, frame)."""
     err = rel_errors(wrong, want)
     assert err.max() > DISTINCT, f"{what}: the oracle cannot tell this mistake apart"
 
@@ -419,7 +423,8 @@ def test_oracle_external_wrench_is_jacobian_transpose(
                 jac = oracle.jacobian(q, ref, name)  # base-frame expressed, chain order
                 want = pdyn.rnea(q, qd, qdd) - jac.T @ w
                 got = pdyn.rnea(q, qd, qdd, pdyn.fext(q, {name: w}, ref))
-                np.testing.assert_allclose(got, want, rtol=0, atol=1e-9 * max(1, np.abs(want).max()))
+                atol = 1e-9 * max(1, np.abs(want).max())
+                np.testing.assert_allclose(got, want, rtol=0, atol=atol)
 
 
 # --- inverse dynamics -----------------------------------------------------------------------
@@ -574,7 +579,8 @@ def test_minv(
     assert_distinct(want, stacked(lambda i: pdyn.mass_matrix(S.Q[i])), "M instead of M^-1")
     assert_rel(got, want, f"minv {method}", entry.id)
     eye = np.broadcast_to(np.eye(n), want.shape)
-    assert_rel(got @ stacked(lambda i: robot.mass_matrix(S.Q[i])), eye, f"minv {method} @ M", entry.id)
+    M = stacked(lambda i: robot.mass_matrix(S.Q[i]))
+    assert_rel(got @ M, eye, f"minv {method} @ M", entry.id)
     batch = checked(robot.minv(S.Q[:B], method=method), (B, n, n))
     assert np.array_equal(batch, got[:B])
 
@@ -602,11 +608,34 @@ def test_aba(entry: RobotEntry, robot: limbkin.Robot, pdyn: PinDyn, states: Stat
     want = stacked(lambda i: pdyn.aba(S.Q[i], S.QD[i], S.TAU[i]))
     assert_distinct(want, stacked(lambda i: pdyn.aba(S.Q[i], S.QD[i], -S.TAU[i])), "tau sign")
     assert_rel(got, want, "aba", entry.id)
-    alias = stacked(lambda i: checked(robot.forward_dynamics(S.Q[i], S.QD[i], S.TAU[i]), (n,)))
-    assert np.array_equal(alias, got), "forward_dynamics must be aba"
     # inverse of inverse dynamics
     back = stacked(lambda i: robot.rnea(S.Q[i], S.QD[i], got[i]))
     assert_rel(back, S.TAU, "rnea(aba(tau)) == tau", entry.id, tol=ROUNDTRIP_TOL)
+
+
+def test_forward_dynamics(
+    entry: RobotEntry, robot: limbkin.Robot, pdyn: PinDyn, states: States
+) -> None:
+    """``forward_dynamics`` = ``aba`` plus the URDF joints' damping and Coulomb friction.
+
+    (Since 2cbd187; it was a plain alias of ``aba`` before.)  Pinocchio's ``aba`` is rigid,
+    so the oracle adds ``tau_passive = -damping qd - friction sign(qd)`` from Pinocchio's
+    own URDF reading (``model.damping`` / ``model.friction``; URDF has no springs).
+    """
+    S, n = states, robot.dof
+    got = stacked(lambda i: checked(robot.forward_dynamics(S.Q[i], S.QD[i], S.TAU[i]), (n,)))
+    damping, friction = pdyn.vec(pdyn.model.damping), pdyn.vec(pdyn.model.friction)
+    passive = -damping * S.QD - friction * np.sign(S.QD)
+    ours_passive = checked(robot.passive_torques(S.Q, S.QD), (N, n))
+    want = stacked(lambda i: pdyn.aba(S.Q[i], S.QD[i], S.TAU[i] + passive[i]))
+    assert_rel(got, want, "forward_dynamics", entry.id)
+    rigid = stacked(lambda i: robot.aba(S.Q[i], S.QD[i], S.TAU[i]))
+    if damping.any() or friction.any():
+        assert_rel(ours_passive, passive, "passive_torques", entry.id)
+        assert_distinct(want, rigid, "passive forces ignored")
+    else:  # no passive forces (ur5, kinova, g1, solo12, anymal): exactly aba
+        assert not ours_passive.any()
+        assert np.array_equal(got, rigid)
 
 
 @pytest.mark.parametrize("reference", REFS)
@@ -755,7 +784,9 @@ def test_batched_aba(robot: limbkin.Robot, states: States) -> None:
     batch = checked(robot.aba(S.Q[:B], S.QD[:B], S.TAU[:B]), (B, robot.dof))
     single = np.stack([robot.aba(S.Q[i], S.QD[i], S.TAU[i]) for i in range(B)])
     assert np.array_equal(batch, single)
-    assert np.array_equal(robot.forward_dynamics(S.Q[:B], S.QD[:B], S.TAU[:B]), batch)
+    batch = checked(robot.forward_dynamics(S.Q[:B], S.QD[:B], S.TAU[:B]), (B, robot.dof))
+    single = np.stack([robot.forward_dynamics(S.Q[i], S.QD[i], S.TAU[i]) for i in range(B)])
+    assert np.array_equal(batch, single)
 
 
 def test_batched_mass_matrix(robot: limbkin.Robot, states: States) -> None:

@@ -35,6 +35,13 @@ pub enum Error {
         /// Names that are close to it.
         close: Vec<String>,
     },
+    /// No joint of that name; `close` lists similar names.
+    UnknownJoint {
+        /// The name asked for.
+        name: String,
+        /// Names that are close to it.
+        close: Vec<String>,
+    },
     /// A frame id out of range.
     InvalidFrameId(usize),
     /// The model makes results meaningless (non-finite numbers, zero axis,
@@ -73,6 +80,13 @@ impl fmt::Display for Error {
             }
             Error::UnknownFrame { name, close } => {
                 write!(f, "no frame named {name:?}")?;
+                if !close.is_empty() {
+                    write!(f, "; did you mean {}?", close.join(", "))?;
+                }
+                Ok(())
+            }
+            Error::UnknownJoint { name, close } => {
+                write!(f, "no joint named {name:?}")?;
                 if !close.is_empty() {
                     write!(f, "; did you mean {}?", close.join(", "))?;
                 }

@@ -4,7 +4,7 @@
 use limbkin_core::{Model, Workspace};
 use pyo3::prelude::*;
 use rayon::prelude::*;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 /// Below this many rows one thread does the work (spawning costs more than it saves).
 const PARALLEL_THRESHOLD: usize = 256;
@@ -30,6 +30,27 @@ impl WorkspacePool {
     }
 }
 
+/// limbkin's own rayon pool, tagged with the process that made it. A process forked from
+/// one that used the pool (Python's `multiprocessing` default on Linux) inherits the pool
+/// without its threads: it would wait forever, so it makes a new pool and leaks the old.
+static POOL: Mutex<Option<(u32, Arc<rayon::ThreadPool>)>> = Mutex::new(None);
+
+fn thread_pool() -> Option<Arc<rayon::ThreadPool>> {
+    let pid = std::process::id();
+    let mut slot = POOL.lock().ok()?;
+    if let Some((owner, pool)) = slot.as_ref() {
+        if *owner == pid {
+            return Some(pool.clone());
+        }
+    }
+    if let Some(inherited) = slot.take() {
+        std::mem::forget(inherited); // its worker threads do not exist in this process
+    }
+    let pool = Arc::new(rayon::ThreadPoolBuilder::new().build().ok()?);
+    *slot = Some((pid, pool.clone()));
+    Some(pool)
+}
+
 /// Fills `out` (rows of `stride` values) with `f(model, ws, row, out_row)` for `rows` rows.
 pub fn run<F>(
     py: Python<'_>,
@@ -50,20 +71,27 @@ where
         });
     }
     py.detach(|| {
-        if rows < PARALLEL_THRESHOLD || stride == 0 {
+        let parallel = if rows < PARALLEL_THRESHOLD || stride == 0 {
+            None
+        } else {
+            thread_pool()
+        };
+        if let Some(threads) = parallel {
+            threads.install(|| {
+                out.par_chunks_mut(stride)
+                    .enumerate()
+                    .with_min_len(MIN_ROWS_PER_TASK)
+                    .try_for_each_init(
+                        || Workspace::new(model),
+                        |ws, (i, row)| f(model, ws, i, row),
+                    )
+            })
+        } else {
             pool.with(model, |ws| {
                 out.chunks_mut(stride.max(1))
                     .enumerate()
                     .try_for_each(|(i, row)| f(model, ws, i, row))
             })
-        } else {
-            out.par_chunks_mut(stride)
-                .enumerate()
-                .with_min_len(MIN_ROWS_PER_TASK)
-                .try_for_each_init(
-                    || Workspace::new(model),
-                    |ws, (i, row)| f(model, ws, i, row),
-                )
         }
     })
 }

@@ -53,7 +53,9 @@ pub fn to_py_err(e: Error) -> PyErr {
     let msg = e.to_string();
     match e {
         Error::DimensionMismatch { .. } | Error::NonFinite { .. } => PyValueError::new_err(msg),
-        Error::UnknownFrame { .. } | Error::InvalidFrameId(_) => PyKeyError::new_err(msg),
+        Error::UnknownFrame { .. } | Error::UnknownJoint { .. } | Error::InvalidFrameId(_) => {
+            PyKeyError::new_err(msg)
+        }
         Error::InvalidModel(_) => ModelError::new_err(msg),
         Error::Urdf { .. } => UrdfError::new_err(msg),
         Error::Singular(_) => SingularError::new_err(msg),

@@ -61,11 +61,13 @@ pub(crate) fn write_matrix(j: &Matrix6xX<f64>, out: &mut [f64]) {
 }
 
 impl Robot {
-    pub(crate) fn new(py: Python<'_>, model: Model<f64>) -> PyResult<Self> {
+    /// A robot; each diagnostic becomes a `ModelWarning` pointing `stacklevel` frames up
+    /// (1: the Python caller of a constructor implemented here).
+    pub(crate) fn new(py: Python<'_>, model: Model<f64>, stacklevel: i32) -> PyResult<Self> {
         let category = py.get_type::<ModelWarning>();
         for d in model.diagnostics() {
             let msg = CString::new(d.message.clone()).unwrap_or_default();
-            PyErr::warn(py, category.as_any(), &msg, 2)?;
+            PyErr::warn(py, category.as_any(), &msg, stacklevel)?;
         }
         Ok(Self {
             model,
@@ -234,7 +236,7 @@ impl Robot {
         strict: bool,
     ) -> PyResult<Self> {
         let model = Model::from_urdf_file(&path, &UrdfOptions { base, tip, strict }).py()?;
-        Self::new(py, model)
+        Self::new(py, model, 1)
     }
 
     /// Robot.from_urdf_string(xml, base=None, tip=None, strict=False): as `from_urdf`, from text.
@@ -248,7 +250,7 @@ impl Robot {
         strict: bool,
     ) -> PyResult<Self> {
         let model = Model::from_urdf_str(xml, &UrdfOptions { base, tip, strict }).py()?;
-        Self::new(py, model)
+        Self::new(py, model, 1)
     }
 
     /// Robot.from_dh(rows, convention="standard", base=None, tool=None)
@@ -279,21 +281,28 @@ impl Robot {
         let rows = spec::dh_rows(rows)?;
         let base = base.map(|b| spec::transform(b, "base")).transpose()?;
         let tool = tool.map(|t| spec::transform(t, "tool")).transpose()?;
-        Self::new(py, Model::from_dh(&rows, convention, base, tool).py()?)
+        Self::new(py, Model::from_dh(&rows, convention, base, tool).py()?, 1)
     }
 
     /// Builds a robot from the specification dict of `limbkin.ChainBuilder` (use that class).
     #[staticmethod]
     #[pyo3(signature = (spec, strict=false))]
     fn _from_chain(py: Python<'_>, spec: &Bound<'_, PyAny>, strict: bool) -> PyResult<Self> {
-        Self::new(py, spec::chain(spec)?.strict(strict).build().py()?)
+        Self::new(py, spec::chain(spec)?.strict(strict).build().py()?, 2)
     }
 
     /// Rebuilds a robot from `__reduce__`'s state (exact round trip).
     #[staticmethod]
     fn _from_state(state: &[u8]) -> PyResult<Self> {
-        let model: Model<f64> = postcard::from_bytes(state)
-            .map_err(|e| PyValueError::new_err(format!("invalid Robot state: {e}")))?;
+        let invalid = |e: String| PyValueError::new_err(format!("invalid Robot state: {e}"));
+        let (mut model, rest): (Model<f64>, &[u8]) =
+            postcard::take_from_bytes(state).map_err(|e| invalid(e.to_string()))?;
+        if !rest.is_empty() {
+            return Err(invalid(format!("{} trailing bytes", rest.len())));
+        }
+        model
+            .check_consistency()
+            .map_err(|e| invalid(e.to_string()))?;
         Ok(Self {
             model,
             pool: WorkspacePool::default(),
@@ -589,7 +598,8 @@ impl Robot {
 
     /// random_configuration(n=None, seed=None) -> (dof,) or (n, dof)
     ///
-    /// Uniform within the position limits (unbounded joints in [-pi, pi]); `seed` as
+    /// Uniform within the position limits (unbounded joints in [-pi, pi]; a joint bounded
+    /// on one side only in a 2 pi wide range from that limit); `seed` as
     /// numpy.random.default_rng.
     #[pyo3(signature = (n=None, seed=None))]
     fn random_configuration<'py>(
@@ -599,24 +609,19 @@ impl Robot {
         seed: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let pi = std::f64::consts::PI;
+        // unbounded sides: [-pi, pi] when both are open, else a 2 pi wide range from the finite one
         let (lo, hi): (Vec<f64>, Vec<f64>) = self
             .model
             .joints()
             .iter()
-            .map(|j| {
-                (
-                    if j.limits.lower.is_finite() {
-                        j.limits.lower
-                    } else {
-                        -pi
-                    },
-                    if j.limits.upper.is_finite() {
-                        j.limits.upper
-                    } else {
-                        pi
-                    },
-                )
-            })
+            .map(
+                |j| match (j.limits.lower.is_finite(), j.limits.upper.is_finite()) {
+                    (true, true) => (j.limits.lower, j.limits.upper),
+                    (true, false) => (j.limits.lower, j.limits.lower + 2.0 * pi),
+                    (false, true) => (j.limits.upper - 2.0 * pi, j.limits.upper),
+                    (false, false) => (-pi, pi),
+                },
+            )
             .unzip();
         let rng = py
             .import("numpy")?

@@ -277,14 +277,12 @@ impl<T: Real> ChainBuilder<T> {
         }
         // the base frame, then the user's frames
         let mut frames = Vec::with_capacity(self.frames.len() + 2);
-        if !self.frames.iter().any(|f| f.name == self.base_name) {
-            frames.push(Frame {
-                name: self.base_name.clone(),
-                parent: 0,
-                placement: SE3::identity(),
-                kind: FrameKind::Link,
-            });
-        }
+        frames.push(Frame {
+            name: self.base_name.clone(),
+            parent: 0,
+            placement: SE3::identity(),
+            kind: FrameKind::Link,
+        });
         frames.append(&mut self.frames);
         if self.tip.is_none() && !frames.iter().any(|f| f.parent == dof) {
             frames.push(Frame {
@@ -392,7 +390,7 @@ pub(crate) fn check_rigid<T: Real>(what: &str, m: &SE3<T>) -> Result<()> {
     Ok(())
 }
 
-fn check_limits<T: Real>(name: &str, l: &JointLimits<T>) -> Result<()> {
+pub(crate) fn check_limits<T: Real>(name: &str, l: &JointLimits<T>) -> Result<()> {
     let bad = |what: &str| Err(Error::InvalidModel(format!("joint {name:?}: {what}")));
     #[allow(clippy::eq_op)] // x != x is the generic NaN test
     let nan = |x: T| x != x;

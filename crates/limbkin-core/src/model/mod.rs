@@ -126,7 +126,7 @@ impl<T: Real> Model<T> {
         self.joints
             .iter()
             .position(|j| j.name == name)
-            .ok_or_else(|| Error::UnknownFrame {
+            .ok_or_else(|| Error::UnknownJoint {
                 name: name.into(),
                 close: names::close_matches(name, self.joints.iter().map(|j| j.name.as_str())),
             })
@@ -228,6 +228,68 @@ impl<T: Real> Model<T> {
         j.armature = d.armature;
         j.stiffness = d.stiffness;
         j.rest_position = d.rest_position;
+        Ok(())
+    }
+
+    /// Re-checks a model that did not come from the builder (for example deserialized
+    /// bytes): indices in range, rigid placements, unit axes, valid limits and passive
+    /// properties. Re-derives the cached axis classification.
+    pub fn check_consistency(&mut self) -> Result<()> {
+        let bad = |m: alloc::string::String| Err(Error::InvalidModel(m));
+        let (dof, nf) = (self.dof(), self.frames.len());
+        if dof == 0 {
+            return bad("the chain has no movable joint".into());
+        }
+        if self.tip_link.0 >= nf || self.tool_frame.0 >= nf {
+            return bad("the tip or tool frame index is out of range".into());
+        }
+        if self.frames[self.tool_frame.0].parent != self.frames[self.tip_link.0].parent {
+            return bad("the tool frame is not on the tip link's joint".into());
+        }
+        for f in &self.frames {
+            if f.parent > dof {
+                return bad(alloc::format!(
+                    "frame {:?}: parent joint {} does not exist",
+                    f.name,
+                    f.parent
+                ));
+            }
+            builder::check_rigid(&alloc::format!("frame {:?}", f.name), &f.placement)?;
+        }
+        builder::check_rigid("tool", &self.tool)?;
+        for k in 0..dof {
+            let j = &self.joints[k];
+            builder::check_rigid(
+                &alloc::format!("joint {:?} placement", j.name),
+                &j.placement,
+            )?;
+            let norm = j.axis.norm();
+            let tol: T = nalgebra::convert(1e-9);
+            if !norm.is_finite() || (norm - T::one()).abs() > tol {
+                return bad(alloc::format!(
+                    "joint {:?}: the axis is not a unit vector",
+                    j.name
+                ));
+            }
+            let i = &j.inertia;
+            let finite = i
+                .com
+                .iter()
+                .chain(i.rotational.iter())
+                .all(|x| x.is_finite());
+            if !finite || !i.mass.is_finite() || i.mass < T::zero() {
+                return bad(alloc::format!("joint {:?}: invalid inertia", j.name));
+            }
+            builder::check_limits(&j.name, &j.limits)?;
+            let fresh = Joint::new(j.name.clone(), j.kind, j.axis, j.placement, j.limits);
+            let d = self.joint_dynamics(k);
+            self.set_joint_dynamics(k, d)?;
+            self.joints[k].axis_kind = fresh.axis_kind;
+            self.joints[k].axis_sign = fresh.axis_sign;
+        }
+        if self.gravity.iter().any(|g| !g.is_finite()) {
+            return bad("gravity is not finite".into());
+        }
         Ok(())
     }
 

@@ -129,6 +129,7 @@ impl<T: Real> Model<T> {
         tool: Option<SE3<T>>,
     ) -> Result<Model<T>> {
         let base = base.unwrap_or_default();
+        crate::model::builder::check_rigid("base", &base)?;
         let mut b = ChainBuilder::new().name("dh").base_name("base");
         b = b.frame_on("link0", 0, base, FrameKind::Link);
         // `trailing`: the previous DH frame in the previous joint's frame

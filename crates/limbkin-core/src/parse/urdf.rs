@@ -103,6 +103,7 @@ fn strip_geometry(xml: &str) -> Result<(String, Lines)> {
             None,
         ));
     }
+    check_elements(&doc, root)?;
     let mut lines = Lines::new();
     let mut cut: Vec<std::ops::Range<usize>> = Vec::new();
     for node in root.descendants().filter(|n| n.is_element()) {
@@ -129,6 +130,62 @@ fn strip_geometry(xml: &str) -> Result<(String, Lines)> {
     }
     out.push_str(&xml[at..]);
     Ok((out, lines))
+}
+
+/// Structure checks urdf-rs would report without naming the element: every `link` and
+/// `joint` has a name; a joint has a type, `<parent link>` and `<child link>`; `origin`
+/// and `axis` vectors hold three numbers and a `mass` one.
+fn check_elements(doc: &roxmltree::Document<'_>, root: roxmltree::Node<'_, '_>) -> Result<()> {
+    for node in root.children().filter(|n| n.is_element()) {
+        let tag = node.tag_name().name();
+        if !matches!(tag, "link" | "joint") {
+            continue;
+        }
+        let line = doc.text_pos_at(node.range().start).row;
+        let name = node.attribute("name");
+        let element = || match name {
+            Some(n) => format!("{tag} {n:?} (line {line})"),
+            None => format!("{tag} (line {line})"),
+        };
+        let fail = |message: String| Err(urdf_err(message, Some(element())));
+        if name.is_none() {
+            return fail(format!("<{tag}> has no name"));
+        }
+        if tag == "joint" {
+            if node.attribute("type").is_none() {
+                return fail("<joint> has no type".into());
+            }
+            for role in ["parent", "child"] {
+                let has = node
+                    .children()
+                    .any(|c| c.has_tag_name(role) && c.attribute("link").is_some());
+                if !has {
+                    return fail(format!("<joint> has no <{role} link=\"…\"/>"));
+                }
+            }
+        }
+        for sub in node.descendants().filter(|n| n.is_element()) {
+            let checks: &[(&str, usize)] = match sub.tag_name().name() {
+                "origin" => &[("xyz", 3), ("rpy", 3)],
+                "axis" => &[("xyz", 3)],
+                "mass" => &[("value", 1)],
+                _ => &[],
+            };
+            for &(attr, count) in checks {
+                if let Some(text) = sub.attribute(attr) {
+                    let numbers: Vec<&str> = text.split_whitespace().collect();
+                    if numbers.len() != count || numbers.iter().any(|x| x.parse::<f64>().is_err()) {
+                        let at = doc.text_pos_at(sub.range().start).row;
+                        return fail(format!(
+                            "<{} {attr}=\"{text}\"> (line {at}) needs {count} number(s)",
+                            sub.tag_name().name()
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 fn with_line(e: Error, lines: &Lines) -> Error {
