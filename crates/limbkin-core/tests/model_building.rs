@@ -233,10 +233,16 @@ fn tool_transform_moves_the_tip() {
 fn urdf_structure_errors_name_the_element_and_line() {
     let missing_child = "<robot name=\"t\">\n<link name=\"a\"/>\n<joint name=\"j\" type=\"fixed\">\n<parent link=\"a\"/>\n</joint>\n</robot>";
     let err = from(missing_child).unwrap_err().to_string();
-    assert!(err.contains("joint \"j\" (line 3)") && err.contains("<child"), "{err}");
+    assert!(
+        err.contains("joint \"j\" (line 3)") && err.contains("<child"),
+        "{err}"
+    );
     let short_xyz = urdf(&TWO_LINKS.replace("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 1\"/>"));
     let err = from(&short_xyz).unwrap_err().to_string();
-    assert!(err.contains("needs 3 number(s)") && err.contains("joint \"j\""), "{err}");
+    assert!(
+        err.contains("needs 3 number(s)") && err.contains("joint \"j\""),
+        "{err}"
+    );
 }
 
 #[test]
@@ -246,13 +252,19 @@ fn a_user_frame_cannot_shadow_the_base_frame() {
         .joint("a", JointKind::Revolute, SE3::identity(), Vector3::z())
         .build()
         .unwrap_err();
-    assert!(err.to_string().contains("duplicate frame name \"base\""), "{err}");
+    assert!(
+        err.to_string().contains("duplicate frame name \"base\""),
+        "{err}"
+    );
 }
 
 #[test]
 fn dh_base_must_be_rigid_and_is_named_in_the_error() {
     use limbkin_core::{DhConvention, DhJoint};
-    let skewed = SE3::new(Matrix3::new(2.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0), Vector3::zeros());
+    let skewed = SE3::new(
+        Matrix3::new(2.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+        Vector3::zeros(),
+    );
     let rows = [DhJoint::revolute(1.0, 0.0, 0.0, 0.0)];
     let err = Model::from_dh(&rows, DhConvention::Standard, Some(skewed), None).unwrap_err();
     assert!(err.to_string().contains("base:"), "{err}");
@@ -263,5 +275,8 @@ fn consistency_check_rejects_corrupted_models_and_accepts_good_ones() {
     let mut good = panda();
     assert!(good.check_consistency().is_ok());
     assert_eq!(good, panda());
-    assert!(matches!(good.joint_index("nope"), Err(Error::UnknownJoint { .. })));
+    assert!(matches!(
+        good.joint_index("nope"),
+        Err(Error::UnknownJoint { .. })
+    ));
 }
