@@ -325,6 +325,11 @@ class Robot:
     ) -> _Float64Array:
         """C(q, q̇) in Christoffel form: (dof, dof) or (B, dof, dof)."""
 
+    def kinetic_energy_per_link(
+        self, q: npt.ArrayLike, qd: npt.ArrayLike, out: _Float64Array | None = None
+    ) -> _Float64Array:
+        """Per-body kinetic energy ½ m v_cg² + ½ ω·I_cg ω: (dof,) or (B, dof)."""
+
     @overload
     def kinetic_energy(self, q: Sequence[float], qd: Sequence[float]) -> float:
         """T = ½ q̇ᵀ M(q) q̇ of one state."""

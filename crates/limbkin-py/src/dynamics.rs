@@ -11,7 +11,7 @@ use limbkin_core::algo::aba::{aba, forward_dynamics, minv};
 use limbkin_core::algo::cholesky::minv_cholesky;
 use limbkin_core::algo::coriolis::{coriolis_matrix, lagrange_torques};
 use limbkin_core::algo::crba::crba;
-use limbkin_core::algo::energy::{kinetic_energy, potential_energy};
+use limbkin_core::algo::energy::{kinetic_energy, kinetic_energy_per_body, potential_energy};
 use limbkin_core::algo::passive::passive_torques;
 use limbkin_core::algo::rnea::{
     gravity_torques, joint_reaction_wrenches, nonlinear_effects, rnea, static_torques,
@@ -208,6 +208,32 @@ impl Robot {
             write_square(coriolis_matrix(m, ws, x.q, x.a)?, row);
             Ok(())
         })
+    }
+
+    /// kinetic_energy_per_link(q, qd, out=None) -> (dof,) or (B, dof)
+    ///
+    /// Entry k: ½ m v_cg² + ½ ω·I_cg ω of the body moved by joint k+1 (its link and
+    /// everything rigidly attached to it); the entries sum to `kinetic_energy`.
+    #[pyo3(signature = (q, qd, out=None))]
+    fn kinetic_energy_per_link<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        self.per_row(
+            py,
+            q,
+            &[(qd, "qd")],
+            None,
+            &[self.model.dof()],
+            out,
+            |m, ws, x, row| {
+                kinetic_energy_per_body(m, ws, x.q, x.a, row)?;
+                Ok(())
+            },
+        )
     }
 
     /// kinetic_energy(q, qd) -> float or (B,): T = ½ q̇ᵀ M(q) q̇ = Σ ½ m v_cg² + ½ ω·I_cg ω.
