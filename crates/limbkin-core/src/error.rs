@@ -137,3 +137,30 @@ pub(crate) fn check_vector<T: crate::Real>(
         None => Ok(()),
     }
 }
+
+/// Checks that `ws` was made for `model` and that `q` has the model's length and is finite.
+#[inline]
+pub(crate) fn check_state<T: crate::Real>(
+    model: &crate::Model<T>,
+    ws: &crate::Workspace<T>,
+    q: &[T],
+) -> Result<()> {
+    check_workspace(model, ws)?;
+    check_vector("q", q, model.dof())
+}
+
+/// A workspace made for another model would index out of bounds: refuse it.
+#[inline]
+pub(crate) fn check_workspace<T: crate::Real>(
+    model: &crate::Model<T>,
+    ws: &crate::Workspace<T>,
+) -> Result<()> {
+    if ws.dof() != model.dof() || ws.o_m_f.len() != model.frames().len() {
+        return Err(Error::DimensionMismatch {
+            argument: "workspace (made for another model)",
+            expected: model.dof(),
+            got: ws.dof(),
+        });
+    }
+    Ok(())
+}

@@ -280,3 +280,20 @@ fn consistency_check_rejects_corrupted_models_and_accepts_good_ones() {
         Err(Error::UnknownJoint { .. })
     ));
 }
+
+#[test]
+fn a_workspace_of_another_model_is_an_error_not_a_panic() {
+    use limbkin_core::algo::{
+        aba::aba, jacobian::frame_jacobian, kinematics::update_frame_placements, rnea::rnea,
+    };
+    let (small, big) = (crate::common::puma560(), panda());
+    let mut ws = limbkin_core::Workspace::new(&small);
+    let q = [0.0; 7];
+    assert!(matches!(
+        rnea(&big, &mut ws, &q, &q, &q, &[]),
+        Err(Error::DimensionMismatch { .. })
+    ));
+    assert!(aba(&big, &mut ws, &q, &q, &q, &[]).is_err());
+    assert!(frame_jacobian(&big, &mut ws, &q, big.tip(), limbkin_core::Reference::World).is_err());
+    assert!(update_frame_placements(&big, &mut ws).is_err());
+}

@@ -87,7 +87,7 @@ fn no_algorithm_allocates_on_a_seven_joint_model() {
     let count = allocations_in(|| {
         for _ in 0..10 {
             forward_kinematics(&model, &mut ws, &q).unwrap();
-            update_frame_placements(&model, &mut ws);
+            update_frame_placements(&model, &mut ws).unwrap();
             forward_kinematics_all_frames(&model, &mut ws, &q).unwrap();
             frame_placement(&model, &mut ws, &q, frame).unwrap();
             joint_jacobians(&model, &mut ws, &q).unwrap();

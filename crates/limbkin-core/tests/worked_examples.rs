@@ -80,7 +80,7 @@ fn rrp_arm_transforms_tip_and_jacobian() {
     for &(t1, t2) in &[(0.0, -FRAC_PI_2), (0.4, 1.1), (-1.3, 2.5)] {
         let q = [t1, t2, l3];
         forward_kinematics(&model, &mut ws, &q).unwrap();
-        update_frame_placements(&model, &mut ws);
+        update_frame_placements(&model, &mut ws).unwrap();
         let (s1, c1) = t1.sin_cos();
         let (s2, c2) = t2.sin_cos();
         // T01 and T02 as on the slides

@@ -16,7 +16,7 @@
 
 use super::external::{gather_external, ExternalWrench};
 use super::kinematics::forward_kinematics_unchecked;
-use crate::error::{check_vector, Error, Result};
+use crate::error::{check_state, check_vector, Error, Result};
 
 /// The error when a joint moves nothing with mass or inertia (and has no armature).
 const NO_INERTIA: &str =
@@ -116,7 +116,7 @@ pub fn aba<'w, T: Real>(
     f_ext: &[ExternalWrench<T>],
 ) -> Result<&'w DVector<T>> {
     let n = model.dof();
-    check_vector("q", q, n)?;
+    check_state(model, ws, q)?;
     check_vector("qd", qd, n)?;
     check_vector("tau", tau, n)?;
     aba_unchecked(model, ws, q, qd, tau, f_ext, None)?;
@@ -136,7 +136,7 @@ pub fn forward_dynamics<'w, T: Real>(
     f_ext: &[ExternalWrench<T>],
 ) -> Result<&'w DVector<T>> {
     let n = model.dof();
-    check_vector("q", q, n)?;
+    check_state(model, ws, q)?;
     check_vector("qd", qd, n)?;
     check_vector("tau", tau, n)?;
     let mut passive = core::mem::replace(&mut ws.tmp2, DVector::zeros(0));
@@ -156,7 +156,7 @@ pub fn minv<'w, T: Real>(
     q: &[T],
 ) -> Result<&'w DMatrix<T>> {
     let n = model.dof();
-    check_vector("q", q, n)?;
+    check_state(model, ws, q)?;
     forward_kinematics_unchecked(model, ws, q);
     let joints = model.joints();
     ws.f_cols.fill(T::zero());

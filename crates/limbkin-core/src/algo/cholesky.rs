@@ -2,7 +2,7 @@
 //! ABA-based [`minv`](super::aba::minv)); no allocation.
 
 use super::crba::crba_unchecked;
-use crate::error::{check_vector, Error, Result};
+use crate::error::{check_state, Error, Result};
 use crate::model::Model;
 use crate::workspace::Workspace;
 use crate::Real;
@@ -55,7 +55,7 @@ pub fn minv_cholesky<'w, T: Real>(
     ws: &'w mut Workspace<T>,
     q: &[T],
 ) -> Result<&'w DMatrix<T>> {
-    check_vector("q", q, model.dof())?;
+    check_state(model, ws, q)?;
     crba_unchecked(model, ws, q);
     let n = model.dof();
     ws.minv.copy_from(&ws.mass_matrix);

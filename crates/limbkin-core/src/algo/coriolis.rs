@@ -11,7 +11,7 @@
 use super::crba::crba_unchecked;
 use super::jacobian::joint_jacobians;
 use super::rnea::rnea_unchecked;
-use crate::error::{check_vector, Result};
+use crate::error::{check_state, check_vector, Result};
 use crate::model::Model;
 use crate::spatial::{force::Force, motion::Motion};
 use crate::workspace::Workspace;
@@ -89,7 +89,7 @@ pub fn lagrange_torques<'w, T: Real>(
     qdd: &[T],
 ) -> Result<&'w DVector<T>> {
     let n = model.dof();
-    check_vector("q", q, n)?;
+    check_state(model, ws, q)?;
     check_vector("qd", qd, n)?;
     check_vector("qdd", qdd, n)?;
     coriolis_matrix(model, ws, q, qd)?;

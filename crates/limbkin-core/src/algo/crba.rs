@@ -10,7 +10,7 @@
 //! Both triangles are filled, so `M` is exactly symmetric.
 
 use super::kinematics::forward_kinematics_unchecked;
-use crate::error::{check_vector, Result};
+use crate::error::{check_state, Result};
 use crate::model::Model;
 use crate::workspace::Workspace;
 use crate::Real;
@@ -59,7 +59,7 @@ pub fn crba<'w, T: Real>(
     ws: &'w mut Workspace<T>,
     q: &[T],
 ) -> Result<&'w DMatrix<T>> {
-    check_vector("q", q, model.dof())?;
+    check_state(model, ws, q)?;
     crba_unchecked(model, ws, q);
     Ok(&ws.mass_matrix)
 }

@@ -2,7 +2,7 @@
 //! "Gravitational Potential Energy").
 
 use super::kinematics::forward_kinematics_unchecked;
-use crate::error::{check_vector, Error, Result};
+use crate::error::{check_state, check_vector, Error, Result};
 use crate::model::Model;
 use crate::spatial::motion::Motion;
 use crate::workspace::Workspace;
@@ -18,7 +18,7 @@ pub fn kinetic_energy<T: Real>(
     qd: &[T],
 ) -> Result<T> {
     let n = model.dof();
-    check_vector("q", q, n)?;
+    check_state(model, ws, q)?;
     check_vector("qd", qd, n)?;
     forward_kinematics_unchecked(model, ws, q);
     let mut total = T::zero();
@@ -65,7 +65,7 @@ pub fn kinetic_energy_per_body<T: Real>(
 /// (Pinocchio's `computePotentialEnergy`).
 #[doc(alias = "computePotentialEnergy")]
 pub fn potential_energy<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, q: &[T]) -> Result<T> {
-    check_vector("q", q, model.dof())?;
+    check_state(model, ws, q)?;
     forward_kinematics_unchecked(model, ws, q);
     let g = model.gravity();
     let mut v = T::zero();

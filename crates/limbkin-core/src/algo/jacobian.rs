@@ -7,7 +7,7 @@
 //! `J_i = [z_{i-1} × (o_n − o_{i-1}); z_{i-1}]` (revolute), `[z_{i-1}; 0]` (prismatic)
 //! (lecture notes, "The linear velocity Jacobian"; Siciliano et al. 2009, eq. 3.30).
 
-use crate::error::{check_vector, Error, Result};
+use crate::error::{check_state, check_vector, Error, Result};
 use crate::model::frame::FrameId;
 use crate::model::{Model, Reference};
 use crate::spatial::{motion::Motion, rotation::matrix_to_rpy, se3::SE3};
@@ -65,7 +65,7 @@ fn express<T: Real>(o_m_f: &SE3<T>, m: &Motion<T>, reference: Reference) -> Moti
 /// (Pinocchio's `computeJointJacobians`).
 #[doc(alias = "computeJointJacobians")]
 pub fn joint_jacobians<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, q: &[T]) -> Result<()> {
-    check_vector("q", q, model.dof())?;
+    check_state(model, ws, q)?;
     forward_kinematics_unchecked(model, ws, q);
     world_columns(model, ws, model.dof());
     Ok(())
@@ -93,7 +93,7 @@ pub fn frame_jacobian<'w, T: Real>(
     reference: Reference,
 ) -> Result<&'w Matrix6xX<T>> {
     let parent = model.frame(frame)?.parent;
-    check_vector("q", q, model.dof())?;
+    check_state(model, ws, q)?;
     forward_kinematics_unchecked(model, ws, q);
     world_columns(model, ws, parent);
     let o_m_f = ws.frame_placement(model, frame);
@@ -138,7 +138,7 @@ pub fn frame_jacobian_time_variation<'w, T: Real>(
     reference: Reference,
 ) -> Result<&'w Matrix6xX<T>> {
     let parent = model.frame(frame)?.parent;
-    check_vector("q", q, model.dof())?;
+    check_state(model, ws, q)?;
     check_vector("qd", qd, model.dof())?;
     forward_kinematics_unchecked(model, ws, q);
     world_columns(model, ws, parent);

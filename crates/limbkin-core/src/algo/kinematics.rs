@@ -1,6 +1,6 @@
 //! Forward kinematics: `T_0^N = T_0^1 T_1^2 … T_{N-1}^N` (lecture notes, "Forward kinematic analysis").
 
-use crate::error::{check_vector, Result};
+use crate::error::{check_state, Result};
 use crate::model::frame::FrameId;
 use crate::model::Model;
 use crate::spatial::se3::SE3;
@@ -22,7 +22,7 @@ use crate::Real;
 /// ```
 #[doc(alias = "forwardKinematics")]
 pub fn forward_kinematics<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, q: &[T]) -> Result<()> {
-    check_vector("q", q, model.dof())?;
+    check_state(model, ws, q)?;
     forward_kinematics_unchecked(model, ws, q);
     Ok(())
 }
@@ -43,10 +43,12 @@ pub(crate) fn forward_kinematics_unchecked<T: Real>(
 
 /// Fills `ws.o_m_f` for every frame from the last forward kinematics.
 #[doc(alias = "updateFramePlacements")]
-pub fn update_frame_placements<T: Real>(model: &Model<T>, ws: &mut Workspace<T>) {
+pub fn update_frame_placements<T: Real>(model: &Model<T>, ws: &mut Workspace<T>) -> Result<()> {
+    crate::error::check_workspace(model, ws)?;
     for (f, frame) in model.frames().iter().enumerate() {
         ws.o_m_f[f] = ws.o_m_i[frame.parent].compose(&frame.placement);
     }
+    Ok(())
 }
 
 /// Forward kinematics, then the pose of one frame in the base frame.
@@ -81,6 +83,5 @@ pub fn forward_kinematics_all_frames<T: Real>(
     q: &[T],
 ) -> Result<()> {
     forward_kinematics(model, ws, q)?;
-    update_frame_placements(model, ws);
-    Ok(())
+    update_frame_placements(model, ws)
 }

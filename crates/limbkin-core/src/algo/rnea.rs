@@ -14,7 +14,7 @@
 
 use super::external::{gather_external, ExternalWrench};
 use super::kinematics::forward_kinematics_unchecked;
-use crate::error::{check_vector, Result};
+use crate::error::{check_state, check_vector, Result};
 use crate::model::{Model, Reference};
 use crate::spatial::{force::Force, motion::Motion};
 use crate::workspace::Workspace;
@@ -93,7 +93,7 @@ pub fn rnea<'w, T: Real>(
     f_ext: &[ExternalWrench<T>],
 ) -> Result<&'w DVector<T>> {
     let n = model.dof();
-    check_vector("q", q, n)?;
+    check_state(model, ws, q)?;
     check_vector("qd", qd, n)?;
     check_vector("qdd", qdd, n)?;
     rnea_unchecked(model, ws, q, Some(qd), Some(qdd), f_ext)?;
@@ -107,7 +107,7 @@ pub fn gravity_torques<'w, T: Real>(
     ws: &'w mut Workspace<T>,
     q: &[T],
 ) -> Result<&'w DVector<T>> {
-    check_vector("q", q, model.dof())?;
+    check_state(model, ws, q)?;
     rnea_unchecked(model, ws, q, None, None, &[])?;
     Ok(&ws.tau)
 }
@@ -120,7 +120,7 @@ pub fn nonlinear_effects<'w, T: Real>(
     q: &[T],
     qd: &[T],
 ) -> Result<&'w DVector<T>> {
-    check_vector("q", q, model.dof())?;
+    check_state(model, ws, q)?;
     check_vector("qd", qd, model.dof())?;
     rnea_unchecked(model, ws, q, Some(qd), None, &[])?;
     Ok(&ws.tau)
@@ -135,7 +135,7 @@ pub fn static_torques<'w, T: Real>(
     q: &[T],
     f_ext: &[ExternalWrench<T>],
 ) -> Result<&'w DVector<T>> {
-    check_vector("q", q, model.dof())?;
+    check_state(model, ws, q)?;
     rnea_unchecked(model, ws, q, None, None, f_ext)?;
     Ok(&ws.tau)
 }

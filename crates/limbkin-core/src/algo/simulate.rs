@@ -114,6 +114,7 @@ where
     C: FnMut(T, &[T], &[T], &mut [T]) -> Result<()>,
 {
     let n = model.dof();
+    crate::error::check_workspace(model, ws)?;
     check_vector("q0", q0, n)?;
     check_vector("qd0", qd0, n)?;
     if !(dt.is_finite() && dt > T::zero()) {
