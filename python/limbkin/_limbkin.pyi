@@ -116,6 +116,7 @@ class Robot:
         convention: _Convention = "standard",
         base: npt.ArrayLike | None = None,
         tool: npt.ArrayLike | None = None,
+        strict: bool = False,
     ) -> Robot:
         """A chain from DH rows (dicts with ``type`` "R"/"P", ``a``, ``alpha``, ``d``, ``theta`` …)."""
 

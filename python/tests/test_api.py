@@ -780,3 +780,12 @@ def test_jacobian_dot_and_analytic_jacobian_against_finite_differences() -> None
     np.testing.assert_allclose(r.analytic_jacobian(q), fd, rtol=0, atol=1e-8)
     with pytest.raises(limbkin.SingularError, match="pitch"):
         limbkin.robots.rrp().analytic_jacobian([0.0, np.pi / 2, 1.0])
+
+
+def test_from_dh_strict_rejects_doubtful_inertia() -> None:
+    # principal moments (0.1, 0.1, 1.0) break the triangle inequality
+    rows = [{"type": "R", "a": 1.0, "mass": 1.0, "inertia": [[0.1, 0, 0], [0, 0.1, 0], [0, 0, 1.0]]}]
+    with pytest.raises(limbkin.ModelError, match='link "link1"'):
+        limbkin.Robot.from_dh(rows, strict=True)
+    with pytest.warns(limbkin.ModelWarning, match='link "link1"'):
+        limbkin.Robot.from_dh(rows)

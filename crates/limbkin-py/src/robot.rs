@@ -253,21 +253,23 @@ impl Robot {
         Self::new(py, model, 1)
     }
 
-    /// Robot.from_dh(rows, convention="standard", base=None, tool=None)
+    /// Robot.from_dh(rows, convention="standard", base=None, tool=None, strict=False)
     ///
     /// `rows`: dicts with `type` ("R" or "P"), `a`, `alpha`, `d`, `theta` and optional
     /// `name`, `lower`, `upper`, `velocity`, `effort`, `mass`, `com`, `inertia` (3×3 about
     /// the centre of mass, DH frame i axes). The joint variable adds to `theta` (R) or `d` (P).
     /// `convention`: "standard" (Rz(θ)·Tz(d)·Tx(a)·Rx(α)) or "modified" (Craig:
-    /// Rx(α)·Tx(a)·Rz(θ)·Tz(d)). `base`, `tool`: 4×4 transforms.
+    /// Rx(α)·Tx(a)·Rz(θ)·Tz(d)). `base`, `tool`: 4×4 transforms. `strict=True` turns
+    /// doubtful inertias (a `ModelWarning` otherwise) into `ModelError`.
     #[staticmethod]
-    #[pyo3(signature = (rows, convention="standard", base=None, tool=None))]
+    #[pyo3(signature = (rows, convention="standard", base=None, tool=None, strict=false))]
     fn from_dh(
         py: Python<'_>,
         rows: &Bound<'_, PyAny>,
         convention: &str,
         base: Option<&Bound<'_, PyAny>>,
         tool: Option<&Bound<'_, PyAny>>,
+        strict: bool,
     ) -> PyResult<Self> {
         let convention = match convention.to_ascii_lowercase().as_str() {
             "standard" => DhConvention::Standard,
@@ -281,7 +283,14 @@ impl Robot {
         let rows = spec::dh_rows(rows)?;
         let base = base.map(|b| spec::transform(b, "base")).transpose()?;
         let tool = tool.map(|t| spec::transform(t, "tool")).transpose()?;
-        Self::new(py, Model::from_dh(&rows, convention, base, tool).py()?, 1)
+        let model = Model::from_dh(&rows, convention, base, tool).py()?;
+        if let (true, Some(d)) = (strict, model.diagnostics().first()) {
+            return Err(crate::errors::ModelError::new_err(format!(
+                "invalid model: strict mode: {}",
+                d.message
+            )));
+        }
+        Self::new(py, model, 1)
     }
 
     /// Builds a robot from the specification dict of `limbkin.ChainBuilder` (use that class).
