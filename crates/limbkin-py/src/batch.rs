@@ -11,17 +11,18 @@ const PARALLEL_THRESHOLD: usize = 256;
 /// Rows per rayon task at least, so that a task amortizes its workspace.
 const MIN_ROWS_PER_TASK: usize = 64;
 
-/// Workspaces kept for reuse by single calls (one per concurrently calling thread).
+/// Workspaces kept for reuse by single calls (one per concurrently calling thread), boxed
+/// so that taking one out and putting it back moves a pointer, not the whole struct.
 #[derive(Default)]
-pub struct WorkspacePool(Mutex<Vec<Workspace<f64>>>);
+pub struct WorkspacePool(Mutex<Vec<Box<Workspace<f64>>>>);
 
 impl WorkspacePool {
     /// Runs `f` with a workspace of `model` taken from the pool (or made), then returns it.
     pub fn with<R>(&self, model: &Model<f64>, f: impl FnOnce(&mut Workspace<f64>) -> R) -> R {
         let taken = self.0.lock().map(|mut p| p.pop()).unwrap_or(None);
         let mut ws = taken
-            .filter(|w| w.dof() == model.dof())
-            .unwrap_or_else(|| Workspace::new(model));
+            .filter(|w| w.dof() == model.dof() && w.o_m_f.len() == model.frames().len())
+            .unwrap_or_else(|| Box::new(Workspace::new(model)));
         let r = f(&mut ws);
         if let Ok(mut p) = self.0.lock() {
             p.push(ws);
