@@ -14,6 +14,7 @@ const MIN_ROWS_PER_TASK: usize = 64;
 /// Workspaces kept for reuse by single calls (one per concurrently calling thread), boxed
 /// so that taking one out and putting it back moves a pointer, not the whole struct.
 #[derive(Default)]
+#[allow(clippy::vec_box)] // intended: pop/push move a pointer, not the (large) workspace
 pub struct WorkspacePool(Mutex<Vec<Box<Workspace<f64>>>>);
 
 impl WorkspacePool {
