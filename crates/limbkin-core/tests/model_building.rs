@@ -297,3 +297,32 @@ fn a_workspace_of_another_model_is_an_error_not_a_panic() {
     assert!(frame_jacobian(&big, &mut ws, &q, big.tip(), limbkin_core::Reference::World).is_err());
     assert!(update_frame_placements(&big, &mut ws).is_err());
 }
+
+mod mutated_urdfs {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+        /// Edited vendor-like URDF text loads or fails with an error: it never panics, and a
+        /// model that loads passes its own consistency check.
+        #[test]
+        fn edited_urdfs_never_panic(start in 0usize..PANDA_URDF.len(), len in 0usize..80, kind in 0u8..3, byte in prop::sample::select(b"<>/\"= 0123456789.-eNaix".to_vec()), tip in prop::sample::select(vec!["panda_hand", "panda_link3", "panda_leftfinger", "nope"])) {
+            let mut text = PANDA_URDF.as_bytes().to_vec();
+            let end = (start + len).min(text.len());
+            match kind {
+                0 => { text.drain(start..end); }
+                1 => { let piece = text[start..end].to_vec(); text.splice(start..start, piece); }
+                _ => { for b in &mut text[start..end] { *b = byte; } }
+            }
+            let Ok(xml) = String::from_utf8(text) else { return Ok(()); };
+            let opts = UrdfOptions { base: Some("panda_link0".into()), tip: Some(tip.into()), ..Default::default() };
+            if let Ok(mut model) = Model::from_urdf_str(&xml, &opts) {
+                prop_assert!(model.check_consistency().is_ok());
+                let mut ws = limbkin_core::Workspace::new(&model);
+                let q = vec![0.1; model.dof()];
+                prop_assert!(limbkin_core::algo::kinematics::forward_kinematics(&model, &mut ws, &q).is_ok());
+            }
+        }
+    }
+}
