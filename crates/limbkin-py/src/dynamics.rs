@@ -40,6 +40,41 @@ fn scalar_or_array<'py>(a: Bound<'py, PyArrayDyn<f64>>) -> PyResult<Bound<'py, P
     }
 }
 
+impl Robot {
+    /// `aba` (rigid bodies) or `forward_dynamics` (with passive joint forces), batched.
+    fn forward<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        f_ext: Option<&Bound<'py, PyAny>>,
+        f_ext_reference: &str,
+        out: Option<&Bound<'py, PyAny>>,
+        with_passive: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let w = self.wrenches(f_ext, f_ext_reference)?;
+        let item = [self.model.dof()];
+        self.per_row(
+            py,
+            q,
+            &[(qd, "qd"), (tau, "tau")],
+            w.as_ref(),
+            &item,
+            out,
+            |m, ws, x, row| {
+                let qdd = if with_passive {
+                    forward_dynamics(m, ws, x.q, x.a, x.b, x.f_ext)?
+                } else {
+                    aba(m, ws, x.q, x.a, x.b, x.f_ext)?
+                };
+                row.copy_from_slice(qdd.as_slice());
+                Ok(())
+            },
+        )
+    }
+}
+
 #[pymethods]
 impl Robot {
     /// rnea(q, qd, qdd, f_ext=None, f_ext_reference="local", out=None) -> (dof,) or (B, dof)
@@ -303,19 +338,7 @@ impl Robot {
         f_ext_reference: &str,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let w = self.wrenches(f_ext, f_ext_reference)?;
-        self.per_row(
-            py,
-            q,
-            &[(qd, "qd"), (tau, "tau")],
-            w.as_ref(),
-            &[self.model.dof()],
-            out,
-            |m, ws, x, row| {
-                row.copy_from_slice(aba(m, ws, x.q, x.a, x.b, x.f_ext)?.as_slice());
-                Ok(())
-            },
-        )
+        self.forward(py, q, qd, tau, f_ext, f_ext_reference, out, false)
     }
 
     /// forward_dynamics(q, qd, tau, f_ext=None, f_ext_reference="local", out=None) -> (dof,) or (B, dof)
@@ -333,19 +356,7 @@ impl Robot {
         f_ext_reference: &str,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let w = self.wrenches(f_ext, f_ext_reference)?;
-        self.per_row(
-            py,
-            q,
-            &[(qd, "qd"), (tau, "tau")],
-            w.as_ref(),
-            &[self.model.dof()],
-            out,
-            |m, ws, x, row| {
-                row.copy_from_slice(forward_dynamics(m, ws, x.q, x.a, x.b, x.f_ext)?.as_slice());
-                Ok(())
-            },
-        )
+        self.forward(py, q, qd, tau, f_ext, f_ext_reference, out, true)
     }
 
     /// joint_reaction_wrenches(q, qd, qdd, f_ext=None, f_ext_reference="local", reference="local", out=None)

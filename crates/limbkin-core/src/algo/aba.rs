@@ -115,12 +115,7 @@ pub fn aba<'w, T: Real>(
     tau: &[T],
     f_ext: &[ExternalWrench<T>],
 ) -> Result<&'w DVector<T>> {
-    let n = model.dof();
-    check_state(model, ws, q)?;
-    check_vector("qd", qd, n)?;
-    check_vector("tau", tau, n)?;
-    aba_unchecked(model, ws, q, qd, tau, f_ext, None)?;
-    Ok(&ws.qdd)
+    checked_forward(model, ws, q, qd, tau, f_ext, false)
 }
 
 /// Forward dynamics of the real joints: [`aba`] with the joints' passive forces (viscous
@@ -135,10 +130,27 @@ pub fn forward_dynamics<'w, T: Real>(
     tau: &[T],
     f_ext: &[ExternalWrench<T>],
 ) -> Result<&'w DVector<T>> {
+    checked_forward(model, ws, q, qd, tau, f_ext, true)
+}
+
+/// [`aba`] and [`forward_dynamics`]: input checks, then ABA with or without the passive forces.
+fn checked_forward<'w, T: Real>(
+    model: &Model<T>,
+    ws: &'w mut Workspace<T>,
+    q: &[T],
+    qd: &[T],
+    tau: &[T],
+    f_ext: &[ExternalWrench<T>],
+    with_passive: bool,
+) -> Result<&'w DVector<T>> {
     let n = model.dof();
     check_state(model, ws, q)?;
     check_vector("qd", qd, n)?;
     check_vector("tau", tau, n)?;
+    if !with_passive {
+        aba_unchecked(model, ws, q, qd, tau, f_ext, None)?;
+        return Ok(&ws.qdd);
+    }
     let mut passive = core::mem::replace(&mut ws.tmp2, DVector::zeros(0));
     let result = super::passive::passive_torques(model, q, qd, passive.as_mut_slice())
         .and_then(|_| aba_unchecked(model, ws, q, qd, tau, f_ext, Some(&passive)));
