@@ -14,9 +14,23 @@
 //!   `LOCAL_WORLD_ALIGNED` mean, with "world" being the chain's base frame.
 //! - Continuous joints are revolute joints without position limits; they take one angle.
 //!
-//! ## Allocation
-//! Building a [`Model`] and a [`Workspace`] allocates (through `alloc`); once both
-//! exist, no algorithm allocates. `tests/no_alloc.rs` checks it with a counting allocator.
+//! ## Allocation and storage
+//! No algorithm allocates. Where models and workspaces keep their data is chosen by their
+//! storage parameter ([`storage`]):
+//! - [`Heap`](storage::Heap) (feature `alloc`, default): building a [`Model`] and a
+//!   [`Workspace`] allocates once; URDF loading and the Python module use it;
+//! - [`Fixed<N, F>`]: up to `N` joints and `F` frames inline — with
+//!   `default-features = false, features = ["libm"]` the crate needs no allocator at all
+//!   (firmware: `examples/mcu` runs on an emulated Cortex-M4 with no heap).
+//!
+//! `tests/no_alloc.rs` checks both with a counting allocator.
+//!
+//! ## Features
+//! - `std` (default): maths from std; implies `alloc`.
+//! - `alloc` (default through `std`): heap storage, the default storage [`Heap`](storage::Heap).
+//! - `libm`: maths through libm, for `no_std` targets.
+//! - `urdf` (default): [`Model::from_urdf_str`](Model::from_urdf_str); needs `std`.
+//! - `serde`: serialize heap models (the Python module pickles with it); needs `alloc`.
 //!
 //! ## Example
 //! ```
@@ -35,34 +49,43 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(missing_docs)]
 
+#[cfg(feature = "alloc")]
 extern crate alloc;
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("limbkin-core needs either the `std` or the `libm` feature for its maths");
 
 pub mod algo;
+pub mod analysis;
+pub mod control;
 pub mod error;
 pub mod model;
 pub mod parse;
 pub mod spatial;
+pub mod storage;
 pub mod workspace;
 
-pub use error::{Error, Result};
+pub use error::{Error, ModelError, Problem, Result, Subject};
 pub use model::{
     builder::ChainBuilder,
     diagnostics::{Diagnostic, DiagnosticKind},
     frame::{Frame, FrameId},
     joint::{Joint, JointKind},
     limits::JointLimits,
+    name::Name,
     Model, Reference,
 };
 pub use parse::dh::{DhConvention, DhJoint};
 pub use spatial::{force::Force, inertia::Inertia, motion::Motion, se3::SE3};
+#[cfg(feature = "alloc")]
+pub use storage::Heap;
+pub use storage::{DefaultStorage, Fixed, Storage};
 pub use workspace::Workspace;
 
 /// The scalar types the algorithms run on: `f64` (default) or `f32`.
-pub trait Real: nalgebra::RealField + Copy {}
-impl<T: nalgebra::RealField + Copy> Real for T {}
+/// (`Default` is zero; it fills unused slots of fixed-capacity storage.)
+pub trait Real: nalgebra::RealField + Copy + Default {}
+impl<T: nalgebra::RealField + Copy + Default> Real for T {}
 
 /// Converts between scalar types through `f64` (`f64 → f32` rounds).
 #[inline]

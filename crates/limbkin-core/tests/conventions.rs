@@ -55,7 +55,7 @@ fn continuous_joints_take_one_angle_and_joint_zero_is_the_base() {
     let model = limbkin_core::Model::from_urdf_str(xml, &Default::default()).unwrap();
     assert_eq!(model.dof(), 1);
     let ws = Workspace::new(&model);
-    assert_eq!(ws.o_m_i.len(), 2); // universe + one joint
+    assert_eq!(ws.kin.o_m_i.len(), 2); // universe + one joint
     assert_eq!(model.frames()[0].name, "a");
     assert_eq!(model.frames()[0].parent, 0);
 }

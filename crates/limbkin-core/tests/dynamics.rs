@@ -287,11 +287,11 @@ fn joint_reaction_wrenches_hold_the_weight_of_the_subtree() {
             joint_reaction_wrenches(&model, &ws, Reference::World, &mut world).unwrap();
             for i in 1..=n {
                 // at rest the parent carries the subtree's weight: f = -m g, n = Σ m_j (c_j - p_i) × (-g)
-                let p_i = ws.o_m_i[i].translation;
+                let p_i = ws.kin.o_m_i[i].translation;
                 let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());
                 for j in i..=n {
                     let body = &model.joints()[j - 1].inertia;
-                    let c = ws.o_m_i[j].transform_point(&body.com);
+                    let c = ws.kin.o_m_i[j].transform_point(&body.com);
                     force -= g * body.mass;
                     moment += (c - p_i).cross(&(-g * body.mass));
                 }

@@ -139,7 +139,7 @@ fn jacobian_time_derivatives_match_finite_differences() {
                         "{name} {reference:?} frame {frame:?}: J̇ error {err:e}"
                     );
                     // J̇ also leaves the Jacobian itself in the workspace
-                    let j_again = ws.jacobian.clone();
+                    let j_again = ws.jac.jacobian.clone();
                     let j = frame_jacobian(&model, &mut ws, &q, frame, reference).unwrap();
                     assert!((j - j_again).amax() < 1e-15);
                 }

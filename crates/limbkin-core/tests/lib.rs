@@ -11,4 +11,5 @@ mod model_building;
 mod no_alloc;
 mod scalar_f32;
 mod spatial_identities;
+mod storage;
 mod worked_examples;

@@ -1,4 +1,6 @@
-//! No algorithm allocates once a model and its workspace exist (counting allocator).
+//! No algorithm allocates once a model and its workspace exist (counting allocator), in
+//! heap storage and in fixed-capacity storage; building a fixed-capacity model and
+//! workspace does not allocate either.
 #![allow(unsafe_code)] // a global allocator is unsafe by nature
 
 use crate::common::{panda, Rng};
@@ -20,7 +22,9 @@ use limbkin_core::algo::rnea::{
     gravity_torques, joint_reaction_wrenches, nonlinear_effects, rnea, static_torques,
 };
 use limbkin_core::algo::simulate::{simulate, Integrator, Trajectory};
-use limbkin_core::{Force, Reference, Workspace};
+use limbkin_core::{
+    DhConvention, DhJoint, Fixed, Force, Heap, JointKind, Model, Reference, Storage, Workspace,
+};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -71,9 +75,51 @@ fn the_counter_sees_allocations() {
 fn no_algorithm_allocates_on_a_seven_joint_model() {
     let model = panda();
     assert_eq!(model.dof(), 7);
+    every_algorithm_allocates_nothing::<Heap>(&model);
+}
+
+#[test]
+fn no_algorithm_allocates_in_fixed_capacity_storage() {
+    let model = panda().to_storage::<Fixed<7, 16>>().unwrap();
+    every_algorithm_allocates_nothing(&model);
+}
+
+#[test]
+fn building_a_fixed_capacity_model_and_workspace_does_not_allocate() {
+    // the PUMA 560 (Corke's standard DH) as a static table
+    static PUMA560: [[f64; 4]; 6] = [
+        [0.0, core::f64::consts::FRAC_PI_2, 0.0, 0.0],
+        [0.4318, 0.0, 0.0, 0.0],
+        [0.0203, -core::f64::consts::FRAC_PI_2, 0.15005, 0.0],
+        [0.0, core::f64::consts::FRAC_PI_2, 0.4318, 0.0],
+        [0.0, -core::f64::consts::FRAC_PI_2, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0],
+    ];
+    let count = allocations_in(|| {
+        let rows: [DhJoint<f64>; 6] =
+            core::array::from_fn(|k| DhJoint::from_row(JointKind::Revolute, PUMA560[k]));
+        let model =
+            Model::<f64, Fixed<6, 10>>::from_dh_in(&rows, DhConvention::Standard, None, None)
+                .unwrap();
+        let mut ws = Workspace::new(&model);
+        limbkin_core::algo::rnea::gravity_torques(&model, &mut ws, &[0.1; 6]).unwrap();
+        // unknown names and capacity errors are reported without allocating too
+        assert!(model.frame_id("lnk3").is_err());
+        let seven: [DhJoint<f64>; 7] =
+            core::array::from_fn(|k| DhJoint::from_row(JointKind::Revolute, PUMA560[k % 6]));
+        assert!(
+            Model::<f64, Fixed<6, 10>>::from_dh_in(&seven, DhConvention::Standard, None, None)
+                .is_err()
+        );
+    });
+    assert_eq!(count, 0, "building allocated {count} times");
+}
+
+fn every_algorithm_allocates_nothing<S: Storage>(model: &Model<f64, S>) {
+    let model = model.clone();
     let mut ws = Workspace::new(&model);
     let mut rng = Rng::new(5);
-    let (q, qd) = (rng.configuration(&model), rng.vector(7, 1.0));
+    let (q, qd) = (rng.configuration(&panda()), rng.vector(7, 1.0));
     let frame = model.frame_id("panda_link4").unwrap();
     const STEPS: usize = 20;
     let (mut wrenches, mut per_body) = (vec![Force::zero(); 7], vec![0.0; 7]);

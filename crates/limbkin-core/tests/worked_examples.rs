@@ -105,7 +105,7 @@ fn rrp_arm_transforms_tip_and_jacobian() {
             0.0,
             1.0,
         );
-        let frame = |name: &str| ws.o_m_f[model.frame_id(name).unwrap().0].to_homogeneous();
+        let frame = |name: &str| ws.kin.o_m_f[model.frame_id(name).unwrap().0].to_homogeneous();
         assert!((frame("link1") - t01).amax() < EXACT);
         assert!((frame("link2") - t02).amax() < EXACT);
         // tip origin (-L3 c1 s2, -L3 s1 s2, 3 - L3 c2)

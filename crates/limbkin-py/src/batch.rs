@@ -22,7 +22,7 @@ impl WorkspacePool {
     pub fn with<R>(&self, model: &Model<f64>, f: impl FnOnce(&mut Workspace<f64>) -> R) -> R {
         let taken = self.0.lock().map(|mut p| p.pop()).unwrap_or(None);
         let mut ws = taken
-            .filter(|w| w.dof() == model.dof() && w.o_m_f.len() == model.frames().len())
+            .filter(|w| w.dof() == model.dof() && w.kin.o_m_f.len() == model.frames().len())
             .unwrap_or_else(|| Box::new(Workspace::new(model)));
         let r = f(&mut ws);
         if let Ok(mut p) = self.0.lock() {

@@ -395,7 +395,12 @@ impl Robot {
                 let chunk = &mut buf[..n.min(64)];
                 if n > 64 {
                     return Err(limbkin_core::Error::InvalidModel(
-                        "joint_reaction_wrenches supports up to 64 joints".into(),
+                        limbkin_core::ModelError::new(
+                            limbkin_core::Subject::Chain,
+                            limbkin_core::Problem::Other(
+                                "joint_reaction_wrenches supports up to 64 joints",
+                            ),
+                        ),
                     ));
                 }
                 joint_reaction_wrenches(m, ws, r, chunk)?;

@@ -66,7 +66,7 @@ impl Robot {
     pub(crate) fn new(py: Python<'_>, model: Model<f64>, stacklevel: i32) -> PyResult<Self> {
         let category = py.get_type::<ModelWarning>();
         for d in model.diagnostics() {
-            let msg = CString::new(d.message.clone()).unwrap_or_default();
+            let msg = CString::new(d.to_string()).unwrap_or_default();
             PyErr::warn(py, category.as_any(), &msg, stacklevel)?;
         }
         Ok(Self {
@@ -287,7 +287,7 @@ impl Robot {
         if let (true, Some(d)) = (strict, model.diagnostics().first()) {
             return Err(crate::errors::ModelError::new_err(format!(
                 "invalid model: strict mode: {}",
-                d.message
+                d
             )));
         }
         Self::new(py, model, 1)
@@ -370,13 +370,19 @@ impl Robot {
     /// Name of the tip link (the tool frame is the tip link composed with `tool`).
     #[getter]
     fn tip_name(&self) -> String {
-        self.model.frames()[self.model.tip_link().0].name.clone()
+        self.model.frames()[self.model.tip_link().0]
+            .name
+            .to_string()
     }
 
     /// Names of the joints, base → tip.
     #[getter]
     fn joint_names(&self) -> Vec<String> {
-        self.model.joints().iter().map(|j| j.name.clone()).collect()
+        self.model
+            .joints()
+            .iter()
+            .map(|j| j.name.to_string())
+            .collect()
     }
 
     /// "revolute", "continuous" (revolute without position limits) or "prismatic", per joint.
@@ -400,7 +406,11 @@ impl Robot {
     /// Names of every frame (links, the base, the tool frame, user frames).
     #[getter]
     fn frame_names(&self) -> Vec<String> {
-        self.model.frames().iter().map(|f| f.name.clone()).collect()
+        self.model
+            .frames()
+            .iter()
+            .map(|f| f.name.to_string())
+            .collect()
     }
 
     /// Lower position limits, shape (dof,) (-inf where unbounded).
@@ -458,7 +468,7 @@ impl Robot {
         self.model
             .diagnostics()
             .iter()
-            .map(|d| d.message.clone())
+            .map(|d| d.to_string())
             .collect()
     }
 
@@ -493,7 +503,7 @@ impl Robot {
         let n = self.model.dof() + 1;
         self.per_row(py, q, &[], None, &[n, 4, 4], out, |model, ws, r, row| {
             forward_kinematics(model, ws, r.q)?;
-            for (i, m) in ws.o_m_i.iter().enumerate() {
+            for (i, m) in ws.kin.o_m_i.iter().enumerate() {
                 write_pose(m, &mut row[16 * i..16 * (i + 1)]);
             }
             Ok(())

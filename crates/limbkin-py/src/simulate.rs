@@ -171,9 +171,10 @@ impl Robot {
                             Ok(v) => out_tau.copy_from_slice(&v),
                             Err(e) => {
                                 *callback_error.borrow_mut() = Some(e);
-                                return Err(Error::InvalidModel(
-                                    "the torque callback raised".into(),
-                                ));
+                                return Err(Error::InvalidModel(limbkin_core::ModelError::new(
+                                    limbkin_core::Subject::Chain,
+                                    limbkin_core::Problem::Other("the torque callback raised"),
+                                )));
                             }
                         }
                     }

@@ -168,7 +168,7 @@ pub fn dh_rows(rows: &Bound<'_, PyAny>) -> PyResult<Vec<DhJoint<f64>>> {
             JointKind::Revolute => DhJoint::revolute(a, alpha, d, theta),
             JointKind::Prismatic => DhJoint::prismatic(a, alpha, d, theta),
         };
-        j.name = row.string("name")?;
+        j.name = row.string("name")?.map(limbkin_core::Name::from);
         j.limits = row.limits()?;
         j.inertia = row.inertia()?;
         out.push(j);

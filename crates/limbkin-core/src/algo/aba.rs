@@ -10,76 +10,108 @@
 //! a_0 = -g
 //! for i = 1..n:  a' = X_i⁻¹ a_{i-1} + c_i;  q̈_i = (u_i - U_iᵀ a') / D_i;  a_i = a' + S_i q̈_i
 //! ```
-//! `M⁻¹`: the ABA-based algorithm of Carpentier (2018) as in Pinocchio's
-//! `computeMinverse`, with forces and accelerations kept in base axes so that a serial chain
-//! needs one 6 × n buffer for each pass.
+//! `M⁻¹`: the ABA-based algorithm of Carpentier (2018), as Pinocchio's `computeMinverse`,
+//! with `J_i = oX_i S_i`, `U_i^o = oX_i* U_i` in base axes, so that a serial chain needs one
+//! 6 × n buffer per pass (`F` forces, `P` accelerations):
+//! ```text
+//! for i = n..1:  IA_i, U_i, D_i as in ABA's backward pass (the same step)
+//!                M⁻¹[i, i] = D_i⁻¹
+//!                M⁻¹[i, j] = -D_i⁻¹ J_iᵀ F[:, j]          for j > i
+//!                F[:, j] += U_i^o M⁻¹[i, j]                for j ≥ i
+//! for i = 1..n:  M⁻¹[i, j] -= D_i⁻¹ U_i^oᵀ P[:, j]         for j ≥ i  (i > 1)
+//!                P[:, j] += J_i M⁻¹[i, j]                   for j ≥ i
+//! M⁻¹[j, i] = M⁻¹[i, j]
+//! ```
+//! Both share [`articulated_step`], the backward step `U_i, D_i, IA_{i-1}`.
 
 use super::external::{gather_external, ExternalWrench};
+use super::jacobian::{column, set_column, world_columns};
 use super::kinematics::forward_kinematics_unchecked;
 use crate::error::{check_state, check_vector, Error, Result};
+use crate::model::joint::Joint;
+use crate::model::Model;
+use crate::spatial::{force::Force, motion::Motion, se3::SE3};
+use crate::storage::{JacobianBuf, MatrixBuf, Storage, VectorBuf};
+use crate::workspace::{AbaData, KinematicsData, Workspace};
+use crate::Real;
+use nalgebra::Matrix6;
 
 /// The error when a joint moves nothing with mass or inertia (and has no armature).
 const NO_INERTIA: &str =
     "a joint moves no inertia: the mass matrix is singular (add link inertias or armature)";
-use crate::model::Model;
-use crate::spatial::{force::Force, motion::Motion};
-use crate::workspace::Workspace;
-use crate::Real;
-use nalgebra::{DMatrix, DVector};
 
-/// The three passes; `tau_offset`, when given, is added to `tau` (passive joint forces).
-pub(crate) fn aba_unchecked<T: Real>(
-    model: &Model<T>,
-    ws: &mut Workspace<T>,
+/// The articulated backward step at joint `i` (Featherstone 2008, Table 7.1):
+/// `U_i = IA_i S_i`, `D_i = S_iᵀ U_i (+ armature)` into `aba.u_force[i]`, `aba.d[i-1]`, and,
+/// for `i > 1`, `IA_{i-1} += X_i* Ia X_i*ᵀ` with `Ia = IA_i − U_i U_iᵀ / D_i`, returned.
+#[inline]
+pub(crate) fn articulated_step<T: Real, S: Storage>(
+    joint: &Joint<T>,
+    li_m_i: &SE3<T>,
+    aba: &mut AbaData<T, S>,
+    i: usize,
+) -> Result<Option<Matrix6<T>>> {
+    let s = joint.motion_subspace().to_vector();
+    let u = aba.ia[i] * s;
+    let d = s.dot(&u) + joint.armature;
+    if !d.is_finite() || d <= T::zero() {
+        return Err(Error::Singular(NO_INERTIA));
+    }
+    aba.u_force[i] = Force::from_vector(&u);
+    aba.d[i - 1] = d;
+    if i == 1 {
+        return Ok(None);
+    }
+    let ia = aba.ia[i] - u * u.transpose() / d;
+    let x = li_m_i.force_action_matrix();
+    aba.ia[i - 1] += x * ia * x.transpose();
+    Ok(Some(ia))
+}
+
+/// The three passes on checked inputs; `tau_offset`, when given, is added to `tau`
+/// (passive joint forces). Fills `kin` and `aba` (`aba.qdd` is the result).
+pub(crate) fn aba_unchecked<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    kin: &mut KinematicsData<T, S>,
+    aba: &mut AbaData<T, S>,
     q: &[T],
     qd: &[T],
     tau: &[T],
     f_ext: &[ExternalWrench<T>],
-    tau_offset: Option<&DVector<T>>,
+    tau_offset: Option<&[T]>,
 ) -> Result<()> {
-    forward_kinematics_unchecked(model, ws, q);
-    gather_external(model, ws, f_ext)?;
+    forward_kinematics_unchecked(model, kin, q);
+    gather_external(model, kin, f_ext, &mut aba.f_ext)?;
     let joints = model.joints();
     let n = model.dof();
-    ws.v[0] = Motion::zero();
+    kin.v[0] = Motion::zero();
     for i in 1..=n {
         let joint = &joints[i - 1];
         let vj = joint.motion_subspace().scale(qd[i - 1]);
-        let v = ws.li_m_i[i].act_inv_motion(&ws.v[i - 1]) + vj;
-        ws.c[i] = v.cross_motion(&vj);
-        ws.ia[i] = joint.inertia.matrix();
-        ws.pa[i] = v.cross_force(&joint.inertia.mul_motion(&v)) - ws.f_ext[i];
-        ws.v[i] = v;
+        let v = kin.li_m_i[i].act_inv_motion(&kin.v[i - 1]) + vj;
+        aba.c[i] = v.cross_motion(&vj);
+        aba.ia[i] = joint.inertia.matrix();
+        aba.pa[i] = v.cross_force(&joint.inertia.mul_motion(&v)) - aba.f_ext[i];
+        kin.v[i] = v;
     }
     for i in (1..=n).rev() {
         let joint = &joints[i - 1];
-        let s = joint.motion_subspace().to_vector();
-        let u_vec = ws.ia[i] * s;
-        let u_force = Force::from_vector(&u_vec);
-        let d = s.dot(&u_vec) + joint.armature;
-        if !d.is_finite() || d <= T::zero() {
-            return Err(Error::Singular(NO_INERTIA));
-        }
+        let ia = articulated_step(joint, &kin.li_m_i[i], aba, i)?;
+        let (d, u_vec) = (aba.d[i - 1], aba.u_force[i].to_vector());
         let tau_i = tau[i - 1] + tau_offset.map_or(T::zero(), |o| o[i - 1]);
-        let u = tau_i - joint.motion_subspace().dot(&ws.pa[i]);
-        ws.u_force[i] = u_force;
-        ws.d[i - 1] = d;
-        ws.u[i - 1] = u;
-        if i > 1 {
-            let ia = ws.ia[i] - u_vec * u_vec.transpose() / d;
-            let pa = ws.pa[i].to_vector() + ia * ws.c[i].to_vector() + u_vec * (u / d);
-            let x = ws.li_m_i[i].force_action_matrix();
-            ws.ia[i - 1] += x * ia * x.transpose();
-            let pa_parent = ws.li_m_i[i].act_force(&Force::from_vector(&pa));
-            ws.pa[i - 1] += pa_parent;
+        let u = tau_i - joint.motion_subspace().dot(&aba.pa[i]);
+        aba.u[i - 1] = u;
+        if let Some(ia) = ia {
+            let pa = aba.pa[i].to_vector() + ia * aba.c[i].to_vector() + u_vec * (u / d);
+            let pa_parent = kin.li_m_i[i].act_force(&Force::from_vector(&pa));
+            aba.pa[i - 1] += pa_parent;
         }
     }
-    ws.a[0] = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
+    kin.a[0] = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
     for i in 1..=n {
-        let a = ws.li_m_i[i].act_inv_motion(&ws.a[i - 1]) + ws.c[i];
-        let qdd = (ws.u[i - 1] - a.dot(&ws.u_force[i])) / ws.d[i - 1];
-        ws.qdd[i - 1] = qdd;
-        ws.a[i] = a + joints[i - 1].motion_subspace().scale(qdd);
+        let a = kin.li_m_i[i].act_inv_motion(&kin.a[i - 1]) + aba.c[i];
+        let qdd = (aba.u[i - 1] - a.dot(&aba.u_force[i])) / aba.d[i - 1];
+        aba.qdd[i - 1] = qdd;
+        kin.a[i] = a + joints[i - 1].motion_subspace().scale(qdd);
     }
     Ok(())
 }
@@ -87,7 +119,7 @@ pub(crate) fn aba_unchecked<T: Real>(
 /// Forward dynamics by the articulated-body algorithm: the accelerations `q̈` produced by
 /// the joint torques `tau` and the external wrenches (rigid bodies plus armature, as
 /// Pinocchio's `aba`; joint damping, friction and springs are added by
-/// [`forward_dynamics`]). Writes `ws.qdd` and returns it.
+/// [`forward_dynamics`]). Writes `ws.aba.qdd` and returns it.
 ///
 /// # Example: inverse of RNEA
 /// ```
@@ -107,140 +139,132 @@ pub(crate) fn aba_unchecked<T: Real>(
 /// assert!((back[0] - 0.5).abs() < 1e-12 && (back[1] + 0.2).abs() < 1e-12);
 /// ```
 #[doc(alias = "FDab")]
-pub fn aba<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+pub fn aba<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
     q: &[T],
     qd: &[T],
     tau: &[T],
     f_ext: &[ExternalWrench<T>],
-) -> Result<&'w DVector<T>> {
-    checked_forward(model, ws, q, qd, tau, f_ext, false)
+) -> Result<&'w S::Vector<T>> {
+    check_forward_inputs(model, ws, q, qd, tau)?;
+    aba_unchecked(model, &mut ws.kin, &mut ws.aba, q, qd, tau, f_ext, None)?;
+    Ok(&ws.aba.qdd)
 }
 
 /// Forward dynamics of the real joints: [`aba`] with the joints' passive forces (viscous
 /// damping, Coulomb friction, springs; see [`passive_torques`](super::passive::passive_torques))
 /// added to `tau`: `q̈ = M⁻¹ (τ + τ_passive(q, q̇) − h + Σ Jᵀ f_ext)`. Equals [`aba`] when
-/// the model has no passive forces. Writes `ws.qdd` and returns it.
-pub fn forward_dynamics<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+/// the model has no passive forces. Writes `ws.passive` and `ws.aba.qdd` and returns `q̈`.
+pub fn forward_dynamics<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
     q: &[T],
     qd: &[T],
     tau: &[T],
     f_ext: &[ExternalWrench<T>],
-) -> Result<&'w DVector<T>> {
-    checked_forward(model, ws, q, qd, tau, f_ext, true)
+) -> Result<&'w S::Vector<T>> {
+    check_forward_inputs(model, ws, q, qd, tau)?;
+    super::passive::passive_torques(model, q, qd, ws.passive.as_mut_slice())?;
+    let passive = ws.passive.as_slice();
+    aba_unchecked(
+        model,
+        &mut ws.kin,
+        &mut ws.aba,
+        q,
+        qd,
+        tau,
+        f_ext,
+        Some(passive),
+    )?;
+    Ok(&ws.aba.qdd)
 }
 
-/// [`aba`] and [`forward_dynamics`]: input checks, then ABA with or without the passive forces.
-fn checked_forward<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+/// The input checks of [`aba`] and [`forward_dynamics`].
+fn check_forward_inputs<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &Workspace<T, S>,
     q: &[T],
     qd: &[T],
     tau: &[T],
-    f_ext: &[ExternalWrench<T>],
-    with_passive: bool,
-) -> Result<&'w DVector<T>> {
+) -> Result<()> {
     let n = model.dof();
     check_state(model, ws, q)?;
     check_vector("qd", qd, n)?;
-    check_vector("tau", tau, n)?;
-    if !with_passive {
-        aba_unchecked(model, ws, q, qd, tau, f_ext, None)?;
-        return Ok(&ws.qdd);
-    }
-    let mut passive = core::mem::replace(&mut ws.tmp2, DVector::zeros(0));
-    let result = super::passive::passive_torques(model, q, qd, passive.as_mut_slice())
-        .and_then(|_| aba_unchecked(model, ws, q, qd, tau, f_ext, Some(&passive)));
-    ws.tmp2 = passive;
-    result?;
-    Ok(&ws.qdd)
+    check_vector("tau", tau, n)
 }
 
 /// `M(q)⁻¹` by the ABA-based algorithm (no CRBA, no factorization): full and symmetric.
-/// Writes `ws.minv` and returns it.
+/// Writes `ws.minv.minv` (and the articulated inertias `ws.aba`) and returns it.
 #[doc(alias = "computeMinverse")]
-pub fn minv<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+pub fn minv<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
     q: &[T],
-) -> Result<&'w DMatrix<T>> {
+) -> Result<&'w S::Matrix<T>> {
     let n = model.dof();
     check_state(model, ws, q)?;
-    forward_kinematics_unchecked(model, ws, q);
+    let (kin, jac, aba, out) = (&mut ws.kin, &mut ws.jac, &mut ws.aba, &mut ws.minv);
+    forward_kinematics_unchecked(model, kin, q);
+    world_columns(model, kin, jac, n);
     let joints = model.joints();
-    ws.f_cols.fill(T::zero());
-    ws.p_cols.fill(T::zero());
-    ws.minv.fill(T::zero());
+    out.f_cols.view_mut().fill(T::zero());
+    out.p_cols.view_mut().fill(T::zero());
+    out.minv.view_mut().fill(T::zero());
+    let (j, f, p, m) = (
+        &jac.world_jacobian,
+        &mut out.f_cols,
+        &mut out.p_cols,
+        &mut out.minv,
+    );
     for i in 1..=n {
-        ws.ia[i] = joints[i - 1].inertia.matrix();
-        let s = ws.o_m_i[i]
-            .act_motion(&joints[i - 1].motion_subspace())
-            .to_vector();
-        ws.world_jacobian.set_column(i - 1, &s);
+        aba.ia[i] = joints[i - 1].inertia.matrix();
     }
     for i in (1..=n).rev() {
         let k = i - 1;
-        let s = joints[k].motion_subspace().to_vector();
-        let u_vec = ws.ia[i] * s;
-        let d = s.dot(&u_vec) + joints[k].armature;
-        if !d.is_finite() || d <= T::zero() {
-            return Err(Error::Singular(NO_INERTIA));
+        articulated_step(&joints[k], &kin.li_m_i[i], aba, i)?;
+        let d_inv = T::one() / aba.d[k];
+        let u_world = kin.o_m_i[i].act_force(&aba.u_force[i]);
+        set_column(
+            &mut out.u_world,
+            k,
+            &Motion::new(u_world.linear, u_world.angular),
+        );
+        m[(k, k)] = d_inv;
+        // M⁻¹[k, j] = -D⁻¹ J_kᵀ F[:, j] for the joints j after k
+        let jk = column(j, k);
+        for c in i..n {
+            let fc = column(f, c);
+            m[(k, c)] = -d_inv * (jk.linear.dot(&fc.linear) + jk.angular.dot(&fc.angular));
         }
-        let d_inv = T::one() / d;
-        ws.d[k] = d_inv;
-        let u_world = ws.o_m_i[i]
-            .act_force(&Force::from_vector(&u_vec))
-            .to_vector();
-        ws.u_world.set_column(k, &u_world);
-        ws.minv[(k, k)] = d_inv;
-        // M⁻¹[k, children] = -D⁻¹ J_kᵀ F[:, children]
-        for j in i..n {
-            let mut acc = T::zero();
-            for r in 0..6 {
-                acc += ws.world_jacobian[(r, k)] * ws.f_cols[(r, j)];
-            }
-            ws.minv[(k, j)] = -d_inv * acc;
-        }
-        // F[:, k..] += U_k M⁻¹[k, k..]
-        for j in k..n {
-            let m = ws.minv[(k, j)];
-            for r in 0..6 {
-                ws.f_cols[(r, j)] += u_world[r] * m;
-            }
-        }
-        if i > 1 {
-            let ia = ws.ia[i] - u_vec * u_vec.transpose() * d_inv;
-            let x = ws.li_m_i[i].force_action_matrix();
-            ws.ia[i - 1] += x * ia * x.transpose();
+        // F[:, j] += U_k M⁻¹[k, j] for j ≥ k
+        for c in k..n {
+            let fc = column(f, c) + Motion::new(u_world.linear, u_world.angular).scale(m[(k, c)]);
+            set_column(f, c, &fc);
         }
     }
     for i in 1..=n {
         let k = i - 1;
         if i > 1 {
-            // M⁻¹[k, k..] -= D⁻¹ U_kᵀ P[:, k..]
-            for j in k..n {
-                let mut acc = T::zero();
-                for r in 0..6 {
-                    acc += ws.u_world[(r, k)] * ws.p_cols[(r, j)];
-                }
-                ws.minv[(k, j)] -= ws.d[k] * acc;
+            // M⁻¹[k, j] -= D⁻¹ U_kᵀ P[:, j] for j ≥ k
+            let d_inv = T::one() / aba.d[k];
+            let uk = column(&out.u_world, k);
+            for c in k..n {
+                let pc = column(p, c);
+                m[(k, c)] -= d_inv * (uk.linear.dot(&pc.linear) + uk.angular.dot(&pc.angular));
             }
         }
-        // P[:, k..] += J_k M⁻¹[k, k..]
-        for j in k..n {
-            let m = ws.minv[(k, j)];
-            for r in 0..6 {
-                ws.p_cols[(r, j)] += ws.world_jacobian[(r, k)] * m;
-            }
+        // P[:, j] += J_k M⁻¹[k, j] for j ≥ k
+        let jk = column(j, k);
+        for c in k..n {
+            let pc = column(p, c) + jk.scale(m[(k, c)]);
+            set_column(p, c, &pc);
         }
     }
     for k in 0..n {
-        for j in 0..k {
-            ws.minv[(k, j)] = ws.minv[(j, k)];
+        for c in 0..k {
+            m[(k, c)] = m[(c, k)];
         }
     }
-    Ok(&ws.minv)
+    Ok(&ws.minv.minv)
 }

@@ -4,12 +4,13 @@
 use super::crba::crba_unchecked;
 use crate::error::{check_state, Error, Result};
 use crate::model::Model;
+use crate::storage::{MatrixBuf, Storage};
 use crate::workspace::Workspace;
 use crate::Real;
-use nalgebra::DMatrix;
+use nalgebra::DMatrixViewMut;
 
 /// `A = L Lᵀ` in place (lower triangle); errors if `A` is not positive definite.
-fn cholesky_in_place<T: Real>(a: &mut DMatrix<T>) -> Result<()> {
+fn cholesky_in_place<T: Real>(a: &mut DMatrixViewMut<'_, T>) -> Result<()> {
     let n = a.nrows();
     for j in 0..n {
         let mut d = a[(j, j)];
@@ -35,7 +36,7 @@ fn cholesky_in_place<T: Real>(a: &mut DMatrix<T>) -> Result<()> {
 }
 
 /// `L⁻¹` in place (lower triangle), columns in increasing order.
-fn invert_lower_in_place<T: Real>(l: &mut DMatrix<T>) {
+fn invert_lower_in_place<T: Real>(l: &mut DMatrixViewMut<'_, T>) {
     let n = l.nrows();
     for j in 0..n {
         l[(j, j)] = T::one() / l[(j, j)];
@@ -49,33 +50,35 @@ fn invert_lower_in_place<T: Real>(l: &mut DMatrix<T>) {
     }
 }
 
-/// `M(q)⁻¹ = L⁻ᵀ L⁻¹` from CRBA and Cholesky. Writes `ws.minv` (and `ws.mass_matrix`).
-pub fn minv_cholesky<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+/// `M(q)⁻¹ = L⁻ᵀ L⁻¹` from CRBA and Cholesky. Writes `ws.minv.minv` (and
+/// `ws.crba.mass_matrix`).
+pub fn minv_cholesky<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
     q: &[T],
-) -> Result<&'w DMatrix<T>> {
+) -> Result<&'w S::Matrix<T>> {
     check_state(model, ws, q)?;
-    crba_unchecked(model, ws, q);
+    crba_unchecked(model, &mut ws.kin, &mut ws.crba, q);
     let n = model.dof();
-    ws.minv.copy_from(&ws.mass_matrix);
-    cholesky_in_place(&mut ws.minv)?;
-    invert_lower_in_place(&mut ws.minv);
+    let mut minv = ws.minv.minv.view_mut();
+    minv.copy_from(&ws.crba.mass_matrix.view());
+    cholesky_in_place(&mut minv)?;
+    invert_lower_in_place(&mut minv);
     // (L⁻ᵀ L⁻¹)_ij = Σ_{k ≥ j} Linv_ki Linv_kj for i ≤ j, into the upper triangle;
     // column by column with the diagonal last, so no entry is read after it is overwritten
     for j in 0..n {
         for i in 0..=j {
             let mut s = T::zero();
             for k in j..n {
-                s += ws.minv[(k, i)] * ws.minv[(k, j)];
+                s += minv[(k, i)] * minv[(k, j)];
             }
-            ws.minv[(i, j)] = s;
+            minv[(i, j)] = s;
         }
     }
     for j in 0..n {
         for i in j + 1..n {
-            ws.minv[(i, j)] = ws.minv[(j, i)];
+            minv[(i, j)] = minv[(j, i)];
         }
     }
-    Ok(&ws.minv)
+    Ok(&ws.minv.minv)
 }

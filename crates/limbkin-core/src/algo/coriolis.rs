@@ -9,14 +9,15 @@
 //! and `C q̇ = h − g`.
 
 use super::crba::crba_unchecked;
-use super::jacobian::joint_jacobians;
+use super::jacobian::{column, joint_jacobians, set_column};
 use super::rnea::rnea_unchecked;
 use crate::error::{check_state, check_vector, Result};
 use crate::model::Model;
 use crate::spatial::{force::Force, motion::Motion};
+use crate::storage::{JacobianBuf, MatrixBuf, Storage};
 use crate::workspace::Workspace;
 use crate::Real;
-use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
+use nalgebra::{Matrix6, Vector6};
 
 fn unit<T: Real>(k: usize) -> Vector6<T> {
     let mut e = Vector6::zeros();
@@ -42,66 +43,73 @@ fn b_matrix<T: Real>(i6: &Matrix6<T>, v: &Motion<T>) -> Matrix6<T> {
 }
 
 /// The Coriolis matrix `C(q, q̇)` (Christoffel-consistent; Pinocchio's `computeCoriolisMatrix`).
-/// Writes `ws.coriolis` and returns it.
+/// Writes `ws.coriolis.coriolis` (and the WORLD Jacobians and their derivatives in
+/// `ws.jac`) and returns it.
 #[doc(alias = "computeCoriolisMatrix")]
-pub fn coriolis_matrix<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+pub fn coriolis_matrix<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
     q: &[T],
     qd: &[T],
-) -> Result<&'w DMatrix<T>> {
+) -> Result<&'w S::Matrix<T>> {
     let n = model.dof();
     check_vector("qd", qd, n)?;
     joint_jacobians(model, ws, q)?;
+    let (jac, kin) = (&mut ws.jac, &ws.kin);
     // body velocities in base axes and J̇ columns ov_k × J_k
     let mut ov = Motion::zero();
     for k in 0..n {
-        let j = Motion::from_vector(&ws.world_jacobian.column(k).into_owned());
+        let j = column(&jac.world_jacobian, k);
         ov += j.scale(qd[k]);
-        ws.ov[k + 1] = ov;
-        ws.world_jacobian_dot
-            .set_column(k, &ov.cross_motion(&j).to_vector());
+        jac.ov[k + 1] = ov;
+        set_column(&mut jac.world_jacobian_dot, k, &ov.cross_motion(&j));
     }
-    ws.coriolis.fill(T::zero());
+    let c = &mut ws.coriolis.coriolis;
+    c.view_mut().fill(T::zero());
+    let (jw, jw_dot) = (jac.world_jacobian.view(), jac.world_jacobian_dot.view());
     for b in 1..=n {
         let i6 = model.joints()[b - 1]
             .inertia
-            .transformed(&ws.o_m_i[b])
+            .transformed(&kin.o_m_i[b])
             .matrix();
-        let bm = b_matrix(&i6, &ws.ov[b]);
+        let bm = b_matrix(&i6, &jac.ov[b]);
         for j in 0..b {
-            let g = i6 * ws.world_jacobian_dot.column(j) + bm * ws.world_jacobian.column(j);
+            let g = i6 * jw_dot.column(j) + bm * jw.column(j);
             for i in 0..b {
-                ws.coriolis[(i, j)] += ws.world_jacobian.column(i).dot(&g);
+                c[(i, j)] += jw.column(i).dot(&g);
             }
         }
     }
-    Ok(&ws.coriolis)
+    Ok(&ws.coriolis.coriolis)
 }
 
 /// The Euler–Lagrange form `τ = M(q) q̈ + C(q, q̇) q̇ + g(q)` computed from `M`, `C` and `g`
-/// (lecture notes, "Lagrange's Equations"); equals RNEA. Writes `ws.tau` and returns it.
-pub fn lagrange_torques<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+/// (lecture notes, "Lagrange's Equations"); equals RNEA. Writes `ws.rnea.tau` and returns it.
+pub fn lagrange_torques<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
     q: &[T],
     qd: &[T],
     qdd: &[T],
-) -> Result<&'w DVector<T>> {
+) -> Result<&'w S::Vector<T>> {
     let n = model.dof();
     check_state(model, ws, q)?;
     check_vector("qd", qd, n)?;
     check_vector("qdd", qdd, n)?;
     coriolis_matrix(model, ws, q, qd)?;
-    crba_unchecked(model, ws, q);
-    rnea_unchecked(model, ws, q, None, None, &[])?; // ws.tau = g(q)
+    crba_unchecked(model, &mut ws.kin, &mut ws.crba, q);
+    rnea_unchecked(model, &mut ws.kin, &mut ws.rnea, q, None, None, &[])?; // τ = g(q)
+    let (m, c, tau) = (
+        &ws.crba.mass_matrix,
+        &ws.coriolis.coriolis,
+        &mut ws.rnea.tau,
+    );
     for i in 0..n {
-        let mut t = ws.tau[i];
+        let mut t = tau[i];
         for j in 0..n {
-            t += ws.mass_matrix[(i, j)] * qdd[j] + ws.coriolis[(i, j)] * qd[j];
+            t += m[(i, j)] * qdd[j] + c[(i, j)] * qd[j];
         }
-        ws.tmp[i] = t;
+        tau[i] = t;
     }
-    ws.tau.copy_from(&ws.tmp);
-    Ok(&ws.tau)
+    Ok(&ws.rnea.tau)
 }

@@ -12,12 +12,18 @@
 use super::kinematics::forward_kinematics_unchecked;
 use crate::error::{check_state, Result};
 use crate::model::Model;
-use crate::workspace::Workspace;
+use crate::storage::Storage;
+use crate::workspace::{CrbaData, KinematicsData, Workspace};
 use crate::Real;
-use nalgebra::DMatrix;
 
-pub(crate) fn crba_unchecked<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, q: &[T]) {
-    forward_kinematics_unchecked(model, ws, q);
+/// The recursion on checked inputs; fills `kin` and `ws.mass_matrix`.
+pub(crate) fn crba_unchecked<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    kin: &mut KinematicsData<T, S>,
+    ws: &mut CrbaData<T, S>,
+    q: &[T],
+) {
+    forward_kinematics_unchecked(model, kin, q);
     let n = model.dof();
     let joints = model.joints();
     for i in 1..=n {
@@ -28,20 +34,20 @@ pub(crate) fn crba_unchecked<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, q
         ws.mass_matrix[(i - 1, i - 1)] =
             joints[i - 1].motion_subspace().dot(&f) + joints[i - 1].armature;
         for j in (1..i).rev() {
-            f = ws.li_m_i[j + 1].act_force(&f);
+            f = kin.li_m_i[j + 1].act_force(&f);
             let m = joints[j - 1].motion_subspace().dot(&f);
             ws.mass_matrix[(i - 1, j - 1)] = m;
             ws.mass_matrix[(j - 1, i - 1)] = m;
         }
         if i > 1 {
-            let carried = ws.ycrb[i].transformed(&ws.li_m_i[i]);
+            let carried = ws.ycrb[i].transformed(&kin.li_m_i[i]);
             ws.ycrb[i - 1] += carried;
         }
     }
 }
 
 /// The mass matrix `M(q)` (full and symmetric), so that the kinetic energy is `½ q̇ᵀ M q̇`.
-/// Writes `ws.mass_matrix` and returns it.
+/// Writes `ws.crba.mass_matrix` and returns it.
 ///
 /// # Example: a point mass m at distance l from a revolute axis has M = m l²
 /// ```
@@ -54,12 +60,12 @@ pub(crate) fn crba_unchecked<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, q
 /// let mut ws = Workspace::new(&model);
 /// assert!((crba(&model, &mut ws, &[0.3]).unwrap()[(0, 0)] - 0.75).abs() < 1e-15);
 /// ```
-pub fn crba<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+pub fn crba<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
     q: &[T],
-) -> Result<&'w DMatrix<T>> {
+) -> Result<&'w S::Matrix<T>> {
     check_state(model, ws, q)?;
-    crba_unchecked(model, ws, q);
-    Ok(&ws.mass_matrix)
+    crba_unchecked(model, &mut ws.kin, &mut ws.crba, q);
+    Ok(&ws.crba.mass_matrix)
 }

@@ -4,7 +4,8 @@ use crate::error::{Error, Result};
 use crate::model::frame::FrameId;
 use crate::model::{Model, Reference};
 use crate::spatial::force::Force;
-use crate::workspace::Workspace;
+use crate::storage::Storage;
+use crate::workspace::KinematicsData;
 use crate::Real;
 
 /// A wrench the environment applies to the body carrying `frame`.
@@ -33,14 +34,15 @@ impl<T: Real> ExternalWrench<T> {
     }
 }
 
-/// Fills `ws.f_ext[i]` (body frames) from `f_ext`; needs `ws.o_m_i` (forward kinematics).
-/// Wrenches on frames of the fixed base are ignored (the base does not move).
-pub(crate) fn gather_external<T: Real>(
-    model: &Model<T>,
-    ws: &mut Workspace<T>,
+/// Fills `out[i]` (per body, body frames) from `f_ext`; needs `kin.o_m_i` (forward
+/// kinematics). Wrenches on frames of the fixed base are ignored (the base does not move).
+pub(crate) fn gather_external<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    kin: &KinematicsData<T, S>,
     f_ext: &[ExternalWrench<T>],
+    out: &mut [Force<T>],
 ) -> Result<()> {
-    for f in ws.f_ext.iter_mut() {
+    for f in out.iter_mut() {
         *f = Force::zero();
     }
     for w in f_ext {
@@ -58,13 +60,13 @@ pub(crate) fn gather_external<T: Real>(
         let in_joint = match w.reference {
             Reference::Local => frame.placement.act_force(&w.wrench),
             Reference::LocalWorldAligned => {
-                let r = ws.o_m_i[frame.parent].rotation * frame.placement.rotation;
+                let r = kin.o_m_i[frame.parent].rotation * frame.placement.rotation;
                 let local = Force::new(r.tr_mul(l), r.tr_mul(a));
                 frame.placement.act_force(&local)
             }
-            Reference::World => ws.o_m_i[frame.parent].act_inv_force(&w.wrench),
+            Reference::World => kin.o_m_i[frame.parent].act_inv_force(&w.wrench),
         };
-        ws.f_ext[frame.parent] += in_joint;
+        out[frame.parent] += in_joint;
     }
     Ok(())
 }

@@ -11,42 +11,56 @@ use crate::error::{check_state, check_vector, Error, Result};
 use crate::model::frame::FrameId;
 use crate::model::{Model, Reference};
 use crate::spatial::{motion::Motion, rotation::matrix_to_rpy, se3::SE3};
-use crate::workspace::Workspace;
+use crate::storage::{JacobianBuf, Storage};
+use crate::workspace::{JacobianData, KinematicsData, Workspace};
 use crate::Real;
-use nalgebra::{Matrix6xX, Vector3};
+use nalgebra::Vector3;
 
 use super::kinematics::forward_kinematics_unchecked;
 
 /// `|cos(pitch)|` below this makes the roll-pitch-yaw rate map singular.
 const RPY_SINGULARITY: f64 = 1e-9;
 
+/// Writes twist `m` as column `i` of a 6 × n matrix.
 #[inline]
-fn set_column<T: Real>(j: &mut Matrix6xX<T>, i: usize, m: &Motion<T>) {
-    let mut c = j.column_mut(i);
-    c[0] = m.linear.x;
-    c[1] = m.linear.y;
-    c[2] = m.linear.z;
-    c[3] = m.angular.x;
-    c[4] = m.angular.y;
-    c[5] = m.angular.z;
+pub(crate) fn set_column<T: Real, J: JacobianBuf<T>>(j: &mut J, i: usize, m: &Motion<T>) {
+    j[(0, i)] = m.linear.x;
+    j[(1, i)] = m.linear.y;
+    j[(2, i)] = m.linear.z;
+    j[(3, i)] = m.angular.x;
+    j[(4, i)] = m.angular.y;
+    j[(5, i)] = m.angular.z;
 }
 
+/// Column `i` of a 6 × n matrix as a twist.
 #[inline]
-fn column<T: Real>(j: &Matrix6xX<T>, i: usize) -> Motion<T> {
-    let c = j.column(i);
+pub(crate) fn column<T: Real, J: JacobianBuf<T>>(j: &J, i: usize) -> Motion<T> {
     Motion::new(
-        Vector3::new(c[0], c[1], c[2]),
-        Vector3::new(c[3], c[4], c[5]),
+        Vector3::new(j[(0, i)], j[(1, i)], j[(2, i)]),
+        Vector3::new(j[(3, i)], j[(4, i)], j[(5, i)]),
     )
 }
 
-/// WORLD columns of joints `1..=upto` from `ws.o_m_i` (after forward kinematics).
+/// WORLD columns `oX_i S_i` of joints `1..=upto` from `kin.o_m_i` (after forward kinematics).
 #[inline]
-fn world_columns<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, upto: usize) {
+pub(crate) fn world_columns<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    kin: &KinematicsData<T, S>,
+    jac: &mut JacobianData<T, S>,
+    upto: usize,
+) {
     for (i, joint) in model.joints()[..upto].iter().enumerate() {
-        let s = ws.o_m_i[i + 1].act_motion(&joint.motion_subspace());
-        set_column(&mut ws.world_jacobian, i, &s);
+        let s = kin.o_m_i[i + 1].act_motion(&joint.motion_subspace());
+        set_column(&mut jac.world_jacobian, i, &s);
     }
+}
+
+/// Zeroes columns `from..` of a 6 × n matrix.
+#[inline]
+fn zero_columns<T: Real, J: JacobianBuf<T>>(j: &mut J, from: usize) {
+    let mut v = j.view_mut();
+    let n = v.ncols();
+    v.columns_mut(from, n - from).fill(T::zero());
 }
 
 /// Expresses a WORLD twist `m` (rigidly attached to frame `o_m_f`) in `reference`.
@@ -64,15 +78,19 @@ fn express<T: Real>(o_m_f: &SE3<T>, m: &Motion<T>, reference: Reference) -> Moti
 /// Fills `ws.world_jacobian` with the WORLD Jacobian columns `oX_i S_i` of every joint
 /// (Pinocchio's `computeJointJacobians`).
 #[doc(alias = "computeJointJacobians")]
-pub fn joint_jacobians<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, q: &[T]) -> Result<()> {
+pub fn joint_jacobians<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &mut Workspace<T, S>,
+    q: &[T],
+) -> Result<()> {
     check_state(model, ws, q)?;
-    forward_kinematics_unchecked(model, ws, q);
-    world_columns(model, ws, model.dof());
+    forward_kinematics_unchecked(model, &mut ws.kin, q);
+    world_columns(model, &ws.kin, &mut ws.jac, model.dof());
     Ok(())
 }
 
 /// The 6 × dof Jacobian of `frame` in `reference`, rows `[vx vy vz ωx ωy ωz]`; columns
-/// of joints that do not move the frame are zero. Writes `ws.jacobian` and returns it.
+/// of joints that do not move the frame are zero. Writes `ws.jac.jacobian` and returns it.
 ///
 /// # Example: the lecture's planar 2R arm, `l1 = l2 = 1`, at `q = (0, 0)`
 /// ```
@@ -85,31 +103,43 @@ pub fn joint_jacobians<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, q: &[T]
 /// assert_eq!((j[(1, 0)], j[(1, 1)], j[(5, 0)], j[(5, 1)]), (2.0, 1.0, 1.0, 1.0));
 /// ```
 #[doc(alias = "getFrameJacobian")]
-pub fn frame_jacobian<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+pub fn frame_jacobian<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
     q: &[T],
     frame: FrameId,
     reference: Reference,
-) -> Result<&'w Matrix6xX<T>> {
-    let parent = model.frame(frame)?.parent;
+) -> Result<&'w S::Jacobian<T>> {
+    model.frame(frame)?;
     check_state(model, ws, q)?;
-    forward_kinematics_unchecked(model, ws, q);
-    world_columns(model, ws, parent);
-    let o_m_f = ws.frame_placement(model, frame);
-    ws.o_m_f[frame.0] = o_m_f;
+    frame_jacobian_unchecked(model, &mut ws.kin, &mut ws.jac, q, frame, reference);
+    Ok(&ws.jac.jacobian)
+}
+
+/// [`frame_jacobian`] on checked inputs, into `jac.jacobian` (and `kin.o_m_f[frame]`).
+pub(crate) fn frame_jacobian_unchecked<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    kin: &mut KinematicsData<T, S>,
+    jac: &mut JacobianData<T, S>,
+    q: &[T],
+    frame: FrameId,
+    reference: Reference,
+) {
+    let f = &model.frames()[frame.0];
+    let parent = f.parent;
+    forward_kinematics_unchecked(model, kin, q);
+    world_columns(model, kin, jac, parent);
+    let o_m_f = kin.o_m_i[parent].compose(&f.placement);
+    kin.o_m_f[frame.0] = o_m_f;
     for i in 0..parent {
-        let m = express(&o_m_f, &column(&ws.world_jacobian, i), reference);
-        set_column(&mut ws.jacobian, i, &m);
+        let m = express(&o_m_f, &column(&jac.world_jacobian, i), reference);
+        set_column(&mut jac.jacobian, i, &m);
     }
-    ws.jacobian
-        .columns_mut(parent, model.dof() - parent)
-        .fill(T::zero());
-    Ok(&ws.jacobian)
+    zero_columns(&mut jac.jacobian, parent);
 }
 
 /// The time derivative `J̇(q, q̇)` of [`frame_jacobian`] in the same `reference`.
-/// Writes `ws.jacobian_dot` (and `ws.jacobian`, `ws.ov`) and returns `J̇`.
+/// Writes `ws.jac.jacobian_dot` (and `ws.jac.jacobian`, `ws.jac.ov`) and returns `J̇`.
 ///
 /// WORLD: `J̇_i = ov_i × J_i` with `ov_i = Σ_{k≤i} J_k q̇_k` (Pinocchio's
 /// `computeJointJacobiansTimeVariation`). LOCAL_WORLD_ALIGNED: `J = X(−o_n) J_world`, so
@@ -129,34 +159,35 @@ pub fn frame_jacobian<'w, T: Real>(
 /// assert!((jd[(0, 0)] + 2.0).abs() < 1e-15 && jd[(1, 0)].abs() < 1e-15);
 /// ```
 #[doc(alias = "getFrameJacobianTimeVariation")]
-pub fn frame_jacobian_time_variation<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+pub fn frame_jacobian_time_variation<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
     q: &[T],
     qd: &[T],
     frame: FrameId,
     reference: Reference,
-) -> Result<&'w Matrix6xX<T>> {
+) -> Result<&'w S::Jacobian<T>> {
     let parent = model.frame(frame)?.parent;
     check_state(model, ws, q)?;
     check_vector("qd", qd, model.dof())?;
-    forward_kinematics_unchecked(model, ws, q);
-    world_columns(model, ws, parent);
+    let (kin, jac) = (&mut ws.kin, &mut ws.jac);
+    forward_kinematics_unchecked(model, kin, q);
+    world_columns(model, kin, jac, parent);
     let mut ov = Motion::zero();
     for i in 0..parent {
-        let j = column(&ws.world_jacobian, i);
+        let j = column(&jac.world_jacobian, i);
         ov += j.scale(qd[i]);
-        ws.ov[i + 1] = ov;
-        set_column(&mut ws.world_jacobian_dot, i, &ov.cross_motion(&j));
+        jac.ov[i + 1] = ov;
+        set_column(&mut jac.world_jacobian_dot, i, &ov.cross_motion(&j));
     }
-    let o_m_f = ws.frame_placement(model, frame);
-    ws.o_m_f[frame.0] = o_m_f;
-    let ov_f = ws.ov[parent];
+    let o_m_f = kin.o_m_i[parent].compose(&model.frames()[frame.0].placement);
+    kin.o_m_f[frame.0] = o_m_f;
+    let ov_f = jac.ov[parent];
     let p_f = o_m_f.translation;
     let p_f_dot = ov_f.linear + ov_f.angular.cross(&p_f);
     for i in 0..parent {
-        let j = column(&ws.world_jacobian, i);
-        let jd = column(&ws.world_jacobian_dot, i);
+        let j = column(&jac.world_jacobian, i);
+        let jd = column(&jac.world_jacobian_dot, i);
         let (jm, jdm) = match reference {
             Reference::World => (j, jd),
             Reference::LocalWorldAligned => (
@@ -168,49 +199,48 @@ pub fn frame_jacobian_time_variation<'w, T: Real>(
             ),
             Reference::Local => (
                 o_m_f.act_inv_motion(&j),
-                o_m_f.act_inv_motion(&(ws.ov[i + 1] - ov_f).cross_motion(&j)),
+                o_m_f.act_inv_motion(&(jac.ov[i + 1] - ov_f).cross_motion(&j)),
             ),
         };
-        set_column(&mut ws.jacobian, i, &jm);
-        set_column(&mut ws.jacobian_dot, i, &jdm);
+        set_column(&mut jac.jacobian, i, &jm);
+        set_column(&mut jac.jacobian_dot, i, &jdm);
     }
-    let rest = model.dof() - parent;
-    ws.jacobian.columns_mut(parent, rest).fill(T::zero());
-    ws.jacobian_dot.columns_mut(parent, rest).fill(T::zero());
-    Ok(&ws.jacobian_dot)
+    zero_columns(&mut jac.jacobian, parent);
+    zero_columns(&mut jac.jacobian_dot, parent);
+    Ok(&ws.jac.jacobian_dot)
 }
 
 /// The analytic Jacobian of `frame`: rows `[ẋ ẏ ż ṙoll ṗitch ẏaw]` per joint rate, the
 /// position rows from LOCAL_WORLD_ALIGNED and the angle rows `E(rpy)⁻¹ J_ω` with
 /// `R = Rz(yaw) Ry(pitch) Rx(roll)`. Errors with [`Error::Singular`] where
 /// `cos(pitch) = 0` (the representation, not the arm, is singular there).
-pub fn analytic_jacobian<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+pub fn analytic_jacobian<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
     q: &[T],
     frame: FrameId,
-) -> Result<&'w Matrix6xX<T>> {
+) -> Result<&'w S::Jacobian<T>> {
     frame_jacobian(model, ws, q, frame, Reference::LocalWorldAligned)?;
-    let (_, pitch, yaw) = matrix_to_rpy(&ws.o_m_f[frame.0].rotation);
+    let (_, pitch, yaw) = matrix_to_rpy(&ws.kin.o_m_f[frame.0].rotation);
     let (sp, cp) = pitch.sin_cos();
     if cp.abs() < nalgebra::convert(RPY_SINGULARITY) {
         return Err(Error::Singular("roll-pitch-yaw rates at pitch = ±90°"));
     }
     let (sy, cy) = yaw.sin_cos();
-    for mut c in ws.jacobian.column_iter_mut() {
+    for mut c in ws.jac.jacobian.view_mut().column_iter_mut() {
         let (wx, wy, wz) = (c[3], c[4], c[5]);
         let roll_rate = (cy * wx + sy * wy) / cp;
         c[3] = roll_rate;
         c[4] = cy * wy - sy * wx;
         c[5] = wz + sp * roll_rate;
     }
-    Ok(&ws.jacobian)
+    Ok(&ws.jac.jacobian)
 }
 
 /// The twist of `frame` in `reference`: `J(q) q̇`.
-pub fn frame_velocity<T: Real>(
-    model: &Model<T>,
-    ws: &mut Workspace<T>,
+pub fn frame_velocity<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &mut Workspace<T, S>,
     q: &[T],
     qd: &[T],
     frame: FrameId,

@@ -4,10 +4,11 @@ use crate::error::{check_state, Result};
 use crate::model::frame::FrameId;
 use crate::model::Model;
 use crate::spatial::se3::SE3;
-use crate::workspace::Workspace;
+use crate::storage::Storage;
+use crate::workspace::{KinematicsData, Workspace};
 use crate::Real;
 
-/// Fills `ws.li_m_i` and `ws.o_m_i`: `li_m_i = placement_i · X_J(q_i)`,
+/// Fills `ws.kin.li_m_i` and `ws.kin.o_m_i`: `li_m_i = placement_i · X_J(q_i)`,
 /// `o_m_i = o_m_{i-1} · li_m_i`. Errors on a wrong length or non-finite `q`.
 ///
 /// # Example
@@ -21,32 +22,40 @@ use crate::Real;
 /// assert!(forward_kinematics(&model, &mut ws, &[f64::NAN]).is_err());
 /// ```
 #[doc(alias = "forwardKinematics")]
-pub fn forward_kinematics<T: Real>(model: &Model<T>, ws: &mut Workspace<T>, q: &[T]) -> Result<()> {
+pub fn forward_kinematics<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &mut Workspace<T, S>,
+    q: &[T],
+) -> Result<()> {
     check_state(model, ws, q)?;
-    forward_kinematics_unchecked(model, ws, q);
+    forward_kinematics_unchecked(model, &mut ws.kin, q);
     Ok(())
 }
 
 /// [`forward_kinematics`] without the input checks (the caller has checked `q`).
 #[inline]
-pub(crate) fn forward_kinematics_unchecked<T: Real>(
-    model: &Model<T>,
-    ws: &mut Workspace<T>,
+pub(crate) fn forward_kinematics_unchecked<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    kin: &mut KinematicsData<T, S>,
     q: &[T],
 ) {
     for (i, joint) in model.joints().iter().enumerate() {
         let li_m_i = joint.joint_placement(q[i]);
-        ws.o_m_i[i + 1] = ws.o_m_i[i].compose(&li_m_i);
-        ws.li_m_i[i + 1] = li_m_i;
+        kin.o_m_i[i + 1] = kin.o_m_i[i].compose(&li_m_i);
+        kin.li_m_i[i + 1] = li_m_i;
     }
 }
 
-/// Fills `ws.o_m_f` for every frame from the last forward kinematics.
+/// Fills `ws.kin.o_m_f` for every frame from the last forward kinematics.
 #[doc(alias = "updateFramePlacements")]
-pub fn update_frame_placements<T: Real>(model: &Model<T>, ws: &mut Workspace<T>) -> Result<()> {
+pub fn update_frame_placements<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &mut Workspace<T, S>,
+) -> Result<()> {
     crate::error::check_workspace(model, ws)?;
+    let kin = &mut ws.kin;
     for (f, frame) in model.frames().iter().enumerate() {
-        ws.o_m_f[f] = ws.o_m_i[frame.parent].compose(&frame.placement);
+        kin.o_m_f[f] = kin.o_m_i[frame.parent].compose(&frame.placement);
     }
     Ok(())
 }
@@ -63,23 +72,23 @@ pub fn update_frame_placements<T: Real>(model: &Model<T>, ws: &mut Workspace<T>)
 /// assert_eq!(tip.translation.x, 1.0);
 /// ```
 #[doc(alias = "updateFramePlacement")]
-pub fn frame_placement<T: Real>(
-    model: &Model<T>,
-    ws: &mut Workspace<T>,
+pub fn frame_placement<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &mut Workspace<T, S>,
     q: &[T],
     frame: FrameId,
 ) -> Result<SE3<T>> {
     model.frame(frame)?;
     forward_kinematics(model, ws, q)?;
     let pose = ws.frame_placement(model, frame);
-    ws.o_m_f[frame.0] = pose;
+    ws.kin.o_m_f[frame.0] = pose;
     Ok(pose)
 }
 
-/// Forward kinematics and every frame's pose (`ws.o_m_i`, `ws.o_m_f`).
-pub fn forward_kinematics_all_frames<T: Real>(
-    model: &Model<T>,
-    ws: &mut Workspace<T>,
+/// Forward kinematics and every frame's pose (`ws.kin.o_m_i`, `ws.kin.o_m_f`).
+pub fn forward_kinematics_all_frames<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &mut Workspace<T, S>,
     q: &[T],
 ) -> Result<()> {
     forward_kinematics(model, ws, q)?;

@@ -2,6 +2,7 @@
 
 use crate::error::{check_vector, Result};
 use crate::model::Model;
+use crate::storage::Storage;
 use crate::Real;
 
 /// `τ_passive,k = -b_k q̇_k - f_k sign(q̇_k) - k_k (q_k - q_rest,k)` into `out` (the torque
@@ -19,7 +20,12 @@ use crate::Real;
 /// passive_torques(&model, &[0.3], &[2.0], &mut tau).unwrap();
 /// assert!((tau[0] - (-0.5 * 2.0 - 0.1 - 10.0 * 0.1)).abs() < 1e-12);
 /// ```
-pub fn passive_torques<T: Real>(model: &Model<T>, q: &[T], qd: &[T], out: &mut [T]) -> Result<()> {
+pub fn passive_torques<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    q: &[T],
+    qd: &[T],
+    out: &mut [T],
+) -> Result<()> {
     let n = model.dof();
     check_vector("q", q, n)?;
     check_vector("qd", qd, n)?;
@@ -44,7 +50,7 @@ pub fn passive_torques<T: Real>(model: &Model<T>, q: &[T], qd: &[T], out: &mut [
 }
 
 /// True when some joint has damping, friction or a spring.
-pub fn has_passive<T: Real>(model: &Model<T>) -> bool {
+pub fn has_passive<T: Real, S: Storage>(model: &Model<T, S>) -> bool {
     model
         .joints()
         .iter()

@@ -17,29 +17,31 @@ use super::kinematics::forward_kinematics_unchecked;
 use crate::error::{check_state, check_vector, Result};
 use crate::model::{Model, Reference};
 use crate::spatial::{force::Force, motion::Motion};
-use crate::workspace::Workspace;
+use crate::storage::Storage;
+use crate::workspace::{KinematicsData, RneaData, Workspace};
 use crate::Real;
-use nalgebra::DVector;
 
-/// The recursion; `qd`/`qdd` of `None` mean zero (skips work). Fills `ws.v`, `ws.a`, `ws.f`, `ws.tau`.
-pub(crate) fn rnea_unchecked<T: Real>(
-    model: &Model<T>,
-    ws: &mut Workspace<T>,
+/// The recursion; `qd`/`qdd` of `None` mean zero (skips work). Fills `kin.v`, `kin.a`,
+/// `rnea.f`, `rnea.tau`.
+pub(crate) fn rnea_unchecked<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    kin: &mut KinematicsData<T, S>,
+    ws: &mut RneaData<T, S>,
     q: &[T],
     qd: Option<&[T]>,
     qdd: Option<&[T]>,
     f_ext: &[ExternalWrench<T>],
 ) -> Result<()> {
-    forward_kinematics_unchecked(model, ws, q);
-    gather_external(model, ws, f_ext)?;
-    ws.v[0] = Motion::zero();
-    ws.a[0] = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
+    forward_kinematics_unchecked(model, kin, q);
+    gather_external(model, kin, f_ext, &mut ws.f_ext)?;
+    kin.v[0] = Motion::zero();
+    kin.a[0] = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
     for (k, joint) in model.joints().iter().enumerate() {
         let i = k + 1;
-        let x = &ws.li_m_i[i];
+        let x = &kin.li_m_i[i];
         let s = joint.motion_subspace();
-        let mut v = x.act_inv_motion(&ws.v[i - 1]);
-        let mut a = x.act_inv_motion(&ws.a[i - 1]);
+        let mut v = x.act_inv_motion(&kin.v[i - 1]);
+        let mut a = x.act_inv_motion(&kin.a[i - 1]);
         if let Some(qd) = qd {
             let vj = s.scale(qd[k]);
             v += vj;
@@ -50,8 +52,8 @@ pub(crate) fn rnea_unchecked<T: Real>(
         }
         let inertia = &joint.inertia;
         ws.f[i] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v)) - ws.f_ext[i];
-        ws.v[i] = v;
-        ws.a[i] = a;
+        kin.v[i] = v;
+        kin.a[i] = a;
     }
     ws.f[0] = Force::zero();
     for (k, joint) in model.joints().iter().enumerate().rev() {
@@ -61,14 +63,14 @@ pub(crate) fn rnea_unchecked<T: Real>(
             tau += joint.armature * qdd[k];
         }
         ws.tau[k] = tau;
-        let f_parent = ws.li_m_i[i].act_force(&ws.f[i]);
+        let f_parent = kin.li_m_i[i].act_force(&ws.f[i]);
         ws.f[i - 1] += f_parent;
     }
     Ok(())
 }
 
 /// Inverse dynamics `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) - Σ Jᵀ f_ext` (plus armature · q̈).
-/// Writes `ws.tau` and returns it; `ws.f` then holds the joint reaction wrenches.
+/// Writes `ws.rnea.tau` and returns it; `ws.rnea.f` then holds the joint reaction wrenches.
 ///
 /// # Example: a point mass on a 1 m horizontal arm needs m·g·l to hold
 /// ```
@@ -84,60 +86,68 @@ pub(crate) fn rnea_unchecked<T: Real>(
 /// assert!((tau[0] + 2.0 * 9.81).abs() < 1e-12);
 /// ```
 #[doc(alias = "ID")]
-pub fn rnea<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+pub fn rnea<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
     q: &[T],
     qd: &[T],
     qdd: &[T],
     f_ext: &[ExternalWrench<T>],
-) -> Result<&'w DVector<T>> {
+) -> Result<&'w S::Vector<T>> {
     let n = model.dof();
     check_state(model, ws, q)?;
     check_vector("qd", qd, n)?;
     check_vector("qdd", qdd, n)?;
-    rnea_unchecked(model, ws, q, Some(qd), Some(qdd), f_ext)?;
-    Ok(&ws.tau)
+    rnea_unchecked(
+        model,
+        &mut ws.kin,
+        &mut ws.rnea,
+        q,
+        Some(qd),
+        Some(qdd),
+        f_ext,
+    )?;
+    Ok(&ws.rnea.tau)
 }
 
 /// Generalized gravity `g(q) = ID(q, 0, 0)` (Pinocchio's `computeGeneralizedGravity`).
 #[doc(alias = "computeGeneralizedGravity")]
-pub fn gravity_torques<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+pub fn gravity_torques<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
     q: &[T],
-) -> Result<&'w DVector<T>> {
+) -> Result<&'w S::Vector<T>> {
     check_state(model, ws, q)?;
-    rnea_unchecked(model, ws, q, None, None, &[])?;
-    Ok(&ws.tau)
+    rnea_unchecked(model, &mut ws.kin, &mut ws.rnea, q, None, None, &[])?;
+    Ok(&ws.rnea.tau)
 }
 
 /// Nonlinear effects `h(q, q̇) = C(q, q̇) q̇ + g(q) = ID(q, q̇, 0)` (Pinocchio's `nonLinearEffects`).
 #[doc(alias = "nonLinearEffects")]
-pub fn nonlinear_effects<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+pub fn nonlinear_effects<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
     q: &[T],
     qd: &[T],
-) -> Result<&'w DVector<T>> {
+) -> Result<&'w S::Vector<T>> {
     check_state(model, ws, q)?;
     check_vector("qd", qd, model.dof())?;
-    rnea_unchecked(model, ws, q, Some(qd), None, &[])?;
-    Ok(&ws.tau)
+    rnea_unchecked(model, &mut ws.kin, &mut ws.rnea, q, Some(qd), None, &[])?;
+    Ok(&ws.rnea.tau)
 }
 
 /// Static torques `τ = g(q) - Σ J_fᵀ f_ext`: what holds the arm still against gravity and
 /// the external wrenches (Pinocchio's `computeStaticTorque`; lecture: τ = Jᵀ f).
 #[doc(alias = "computeStaticTorque")]
-pub fn static_torques<'w, T: Real>(
-    model: &Model<T>,
-    ws: &'w mut Workspace<T>,
+pub fn static_torques<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
     q: &[T],
     f_ext: &[ExternalWrench<T>],
-) -> Result<&'w DVector<T>> {
+) -> Result<&'w S::Vector<T>> {
     check_state(model, ws, q)?;
-    rnea_unchecked(model, ws, q, None, None, f_ext)?;
-    Ok(&ws.tau)
+    rnea_unchecked(model, &mut ws.kin, &mut ws.rnea, q, None, None, f_ext)?;
+    Ok(&ws.rnea.tau)
 }
 
 /// The wrench each joint transmits from its parent body to its child body (joint reaction
@@ -146,9 +156,9 @@ pub fn static_torques<'w, T: Real>(
 /// - [`Reference::Local`]: in the joint frame, moment about the joint origin (`data.f`);
 /// - [`Reference::LocalWorldAligned`]: base axes, moment about the joint origin;
 /// - [`Reference::World`]: base axes, moment about the base origin.
-pub fn joint_reaction_wrenches<T: Real>(
-    model: &Model<T>,
-    ws: &Workspace<T>,
+pub fn joint_reaction_wrenches<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &Workspace<T, S>,
     reference: Reference,
     out: &mut [Force<T>],
 ) -> Result<()> {
@@ -160,7 +170,7 @@ pub fn joint_reaction_wrenches<T: Real>(
         });
     }
     for (k, o) in out.iter_mut().enumerate() {
-        let (f, m) = (&ws.f[k + 1], &ws.o_m_i[k + 1]);
+        let (f, m) = (&ws.rnea.f[k + 1], &ws.kin.o_m_i[k + 1]);
         *o = match reference {
             Reference::Local => *f,
             Reference::LocalWorldAligned => {

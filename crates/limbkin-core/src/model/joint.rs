@@ -1,9 +1,9 @@
 //! Joints of a serial chain: the kinds, their placement and their motion.
 
 use crate::model::limits::JointLimits;
+use crate::model::name::Name;
 use crate::spatial::{inertia::Inertia, motion::Motion, rotation::rodrigues, se3::SE3};
 use crate::Real;
-use alloc::string::String;
 use nalgebra::{Matrix3, Vector3};
 
 /// What a movable joint does. Fixed joints never reach the model: their transforms
@@ -35,7 +35,7 @@ pub(crate) enum AxisKind {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Joint<T: Real> {
     /// Joint name (unique in the model).
-    pub name: String,
+    pub name: Name,
     /// Revolute or prismatic.
     pub kind: JointKind,
     /// Unit axis in the joint frame.
@@ -67,7 +67,7 @@ pub struct Joint<T: Real> {
 impl<T: Real> Joint<T> {
     /// A joint whose axis is normalized here (the caller checks it is non-zero).
     pub(crate) fn new(
-        name: String,
+        name: Name,
         kind: JointKind,
         axis: Vector3<T>,
         placement: SE3<T>,
@@ -89,6 +89,24 @@ impl<T: Real> Joint<T> {
             rest_position: T::zero(),
             axis_kind,
             axis_sign,
+        }
+    }
+
+    /// Re-derives the cached axis classification (after deserialization).
+    pub(crate) fn classify_axis(&mut self) {
+        let (kind, sign) = classify_axis(&self.axis);
+        self.axis_kind = kind;
+        self.axis_sign = sign;
+    }
+
+    /// The passive properties (damping, friction, armature, spring).
+    pub fn passive(&self) -> crate::model::JointDynamics<T> {
+        crate::model::JointDynamics {
+            damping: self.damping,
+            friction: self.friction,
+            armature: self.armature,
+            stiffness: self.stiffness,
+            rest_position: self.rest_position,
         }
     }
 
@@ -150,6 +168,20 @@ impl<T: Real> Joint<T> {
                 translation: p.translation + p.rotation * (self.axis * q),
             },
         }
+    }
+}
+
+impl<T: Real> Default for Joint<T> {
+    /// A revolute joint about `z` at the identity, unlimited, without inertia (the filler
+    /// of unused fixed-capacity slots).
+    fn default() -> Self {
+        Self::new(
+            Name::default(),
+            JointKind::Revolute,
+            Vector3::z(),
+            SE3::identity(),
+            JointLimits::unbounded(),
+        )
     }
 }
 

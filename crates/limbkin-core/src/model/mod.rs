@@ -5,16 +5,18 @@ pub mod diagnostics;
 pub mod frame;
 pub mod joint;
 pub mod limits;
+pub mod name;
 mod names;
+pub mod validate;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Problem, Result, Subject};
+use crate::storage::{DefaultStorage, List, Storage};
 use crate::Real;
-use alloc::string::String;
-use alloc::vec::Vec;
 use diagnostics::Diagnostic;
 use frame::{Frame, FrameId};
 use joint::Joint;
 use nalgebra::Vector3;
+use name::Name;
 
 use crate::spatial::se3::SE3;
 
@@ -32,7 +34,7 @@ pub enum Reference {
 }
 
 /// Passive properties of one joint (see [`Joint`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct JointDynamics<T: Real> {
     /// Viscous damping.
     pub damping: T,
@@ -51,22 +53,35 @@ pub struct JointDynamics<T: Real> {
 ///
 /// Built by [`ChainBuilder`](crate::ChainBuilder), [`Model::from_dh`] or
 /// `Model::from_urdf_str` (feature `urdf`); immutable afterwards except for the tool
-/// transform and gravity, which do not change any buffer size.
+/// transform, gravity and the passive joint properties, which do not change any buffer size.
+///
+/// `S` is where the lists live: [`Heap`](crate::storage::Heap) (default with `alloc`) or
+/// [`Fixed<N, F>`](crate::Fixed) (no allocator); see [`storage`](crate::storage).
 #[derive(Clone, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Model<T: Real> {
-    pub(crate) name: String,
-    pub(crate) base_name: String,
-    pub(crate) joints: Vec<Joint<T>>,
-    pub(crate) frames: Vec<Frame<T>>,
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound(
+        serialize = "T: serde::Serialize, S::Joints<Joint<T>>: serde::Serialize, \
+                     S::Frames<Frame<T>>: serde::Serialize, S::Frames<Diagnostic>: serde::Serialize",
+        deserialize = "T: serde::Deserialize<'de>, S::Joints<Joint<T>>: serde::Deserialize<'de>, \
+                       S::Frames<Frame<T>>: serde::Deserialize<'de>, \
+                       S::Frames<Diagnostic>: serde::Deserialize<'de>"
+    ))
+)]
+pub struct Model<T: Real, S: Storage = DefaultStorage> {
+    pub(crate) name: Name,
+    pub(crate) base_name: Name,
+    pub(crate) joints: S::Joints<Joint<T>>,
+    pub(crate) frames: S::Frames<Frame<T>>,
     pub(crate) tip_link: FrameId,
     pub(crate) tool_frame: FrameId,
     pub(crate) tool: SE3<T>,
     pub(crate) gravity: Vector3<T>,
-    pub(crate) diagnostics: Vec<Diagnostic>,
+    pub(crate) diagnostics: S::Frames<Diagnostic>,
 }
 
-impl<T: Real> Model<T> {
+impl<T: Real, S: Storage> Model<T, S> {
     /// Number of movable joints (= length of `q`).
     #[inline]
     pub fn dof(&self) -> usize {
@@ -115,8 +130,8 @@ impl<T: Real> Model<T> {
         match self.frames.iter().position(|f| f.name == name) {
             Some(i) => Ok(FrameId(i)),
             None => Err(Error::UnknownFrame {
-                name: name.into(),
-                close: names::close_matches(name, self.frames.iter().map(|f| f.name.as_str())),
+                name: Name::lossy(name),
+                close: names::close_matches(name, self.frames.iter().map(|f| &f.name)),
             }),
         }
     }
@@ -127,8 +142,8 @@ impl<T: Real> Model<T> {
             .iter()
             .position(|j| j.name == name)
             .ok_or_else(|| Error::UnknownJoint {
-                name: name.into(),
-                close: names::close_matches(name, self.joints.iter().map(|j| j.name.as_str())),
+                name: Name::lossy(name),
+                close: names::close_matches(name, self.joints.iter().map(|j| &j.name)),
             })
     }
 
@@ -150,7 +165,7 @@ impl<T: Real> Model<T> {
 
     /// Sets the tool transform; the tool frame becomes `tip link · tool`.
     pub fn set_tool(&mut self, tool: SE3<T>) -> Result<()> {
-        builder::check_rigid("tool", &tool)?;
+        validate::rigid(|| Subject::Tool, &tool)?;
         let tip = &self.frames[self.tip_link.0];
         let placement = tip.placement.compose(&tool);
         self.frames[self.tool_frame.0].placement = placement;
@@ -165,12 +180,7 @@ impl<T: Real> Model<T> {
 
     /// Sets gravity (base frame, m/s²).
     pub fn set_gravity(&mut self, gravity: Vector3<T>) -> Result<()> {
-        if let Some(index) = gravity.iter().position(|x| !x.is_finite()) {
-            return Err(Error::NonFinite {
-                argument: "gravity",
-                index,
-            });
-        }
+        validate::gravity(&gravity)?;
         self.gravity = gravity;
         Ok(())
     }
@@ -182,47 +192,19 @@ impl<T: Real> Model<T> {
 
     /// The passive properties of joint `k` (0-based).
     pub fn joint_dynamics(&self, k: usize) -> JointDynamics<T> {
-        let j = &self.joints[k];
-        JointDynamics {
-            damping: j.damping,
-            friction: j.friction,
-            armature: j.armature,
-            stiffness: j.stiffness,
-            rest_position: j.rest_position,
-        }
+        self.joints[k].passive()
     }
 
     /// Sets the passive properties of joint `k` (0-based); each must be finite and
     /// (except the rest position) non-negative. Buffer sizes do not change.
     pub fn set_joint_dynamics(&mut self, k: usize, d: JointDynamics<T>) -> Result<()> {
-        let name = match self.joints.get(k) {
-            Some(j) => j.name.clone(),
-            None => {
-                return Err(Error::DimensionMismatch {
-                    argument: "joint index",
-                    expected: self.dof(),
-                    got: k,
-                })
-            }
-        };
-        for (what, v) in [
-            ("damping", d.damping),
-            ("friction", d.friction),
-            ("armature", d.armature),
-            ("stiffness", d.stiffness),
-        ] {
-            if !v.is_finite() || v < T::zero() {
-                return Err(Error::InvalidModel(alloc::format!(
-                    "joint {name:?}: {what} must be finite and >= 0"
-                )));
-            }
-        }
-        if !d.rest_position.is_finite() {
-            return Err(Error::InvalidModel(alloc::format!(
-                "joint {name:?}: rest position must be finite"
-            )));
-        }
-        let j = &mut self.joints[k];
+        let dof = self.dof();
+        let j = self.joints.get_mut(k).ok_or(Error::DimensionMismatch {
+            argument: "joint index",
+            expected: dof,
+            got: k,
+        })?;
+        validate::passive(&j.name, &d)?;
         j.damping = d.damping;
         j.friction = d.friction;
         j.armature = d.armature;
@@ -232,63 +214,30 @@ impl<T: Real> Model<T> {
     }
 
     /// Re-checks a model that did not come from the builder (for example deserialized
-    /// bytes): indices in range, rigid placements, unit axes, valid limits and passive
-    /// properties. Re-derives the cached axis classification.
+    /// bytes) with the builder's own rules ([`validate`]): indices in range, rigid
+    /// placements, unit axes, valid limits, inertias and passive properties. Re-derives the
+    /// cached axis classification.
     pub fn check_consistency(&mut self) -> Result<()> {
-        let bad = |m: alloc::string::String| Err(Error::InvalidModel(m));
         let (dof, nf) = (self.dof(), self.frames.len());
         if dof == 0 {
-            return bad("the chain has no movable joint".into());
+            return crate::error::invalid(Subject::Chain, Problem::NoMovableJoint);
         }
         if self.tip_link.0 >= nf || self.tool_frame.0 >= nf {
-            return bad("the tip or tool frame index is out of range".into());
+            return crate::error::invalid(Subject::Chain, Problem::TipOutOfRange);
         }
         if self.frames[self.tool_frame.0].parent != self.frames[self.tip_link.0].parent {
-            return bad("the tool frame is not on the tip link's joint".into());
+            return crate::error::invalid(Subject::Chain, Problem::ToolNotOnTip);
         }
-        for f in &self.frames {
-            if f.parent > dof {
-                return bad(alloc::format!(
-                    "frame {:?}: parent joint {} does not exist",
-                    f.name,
-                    f.parent
-                ));
-            }
-            builder::check_rigid(&alloc::format!("frame {:?}", f.name), &f.placement)?;
-        }
-        builder::check_rigid("tool", &self.tool)?;
-        for k in 0..dof {
-            let j = &self.joints[k];
-            builder::check_rigid(
-                &alloc::format!("joint {:?} placement", j.name),
-                &j.placement,
-            )?;
-            let norm = j.axis.norm();
-            let tol: T = nalgebra::convert(1e-9);
-            if !norm.is_finite() || (norm - T::one()).abs() > tol {
-                return bad(alloc::format!(
-                    "joint {:?}: the axis is not a unit vector",
-                    j.name
-                ));
-            }
-            let i = &j.inertia;
-            let finite = i
-                .com
-                .iter()
-                .chain(i.rotational.iter())
-                .all(|x| x.is_finite());
-            if !finite || !i.mass.is_finite() || i.mass < T::zero() {
-                return bad(alloc::format!("joint {:?}: invalid inertia", j.name));
-            }
-            builder::check_limits(&j.name, &j.limits)?;
-            let fresh = Joint::new(j.name.clone(), j.kind, j.axis, j.placement, j.limits);
-            let d = self.joint_dynamics(k);
-            self.set_joint_dynamics(k, d)?;
-            self.joints[k].axis_kind = fresh.axis_kind;
-            self.joints[k].axis_sign = fresh.axis_sign;
+        validate::frames(&self.frames, dof)?;
+        validate::rigid(|| Subject::Tool, &self.tool)?;
+        validate::unique_joint_names(&self.joints)?;
+        for j in self.joints.iter_mut() {
+            validate::joint(j, true)?;
+            validate::stored_inertia(&j.name, &j.inertia)?;
+            j.classify_axis();
         }
         if self.gravity.iter().any(|g| !g.is_finite()) {
-            return bad("gravity is not finite".into());
+            return crate::error::invalid(Subject::Chain, Problem::NonFiniteGravity);
         }
         Ok(())
     }
@@ -300,8 +249,47 @@ impl<T: Real> Model<T> {
             .fold(T::zero(), |m, j| m + j.inertia.mass)
     }
 
+    /// The same model in another storage, for example a URDF model loaded on the heap moved
+    /// into fixed capacity for a control loop; [`Error::Capacity`] when it does not fit.
+    ///
+    /// # Example
+    /// ```
+    /// use limbkin_core::{DhConvention, DhJoint, Fixed, Model};
+    /// let rows = [DhJoint::revolute(1.0, 0.0, 0.0, 0.0), DhJoint::revolute(1.0, 0.0, 0.0, 0.0)];
+    /// let heap: Model<f64> = Model::from_dh(&rows, DhConvention::Standard, None, None).unwrap();
+    /// let fixed = heap.to_storage::<Fixed<6, 8>>().unwrap();
+    /// assert_eq!(fixed.frames().len(), heap.frames().len());
+    /// assert!(heap.to_storage::<Fixed<1, 8>>().is_err()); // two joints do not fit in one
+    /// ```
+    pub fn to_storage<S2: Storage>(&self) -> Result<Model<T, S2>> {
+        use crate::error::push;
+        let mut joints = S2::Joints::<Joint<T>>::empty();
+        for j in self.joints.iter() {
+            push(&mut joints, j.clone(), "joints")?;
+        }
+        let mut frames = S2::Frames::<Frame<T>>::empty();
+        for f in self.frames.iter() {
+            push(&mut frames, f.clone(), "frames")?;
+        }
+        let mut diagnostics = S2::Frames::<Diagnostic>::empty();
+        for d in self.diagnostics.iter() {
+            let _ = diagnostics.try_push(d.clone()); // the first ones that fit
+        }
+        Ok(Model {
+            name: self.name.clone(),
+            base_name: self.base_name.clone(),
+            joints,
+            frames,
+            tip_link: self.tip_link,
+            tool_frame: self.tool_frame,
+            tool: self.tool,
+            gravity: self.gravity,
+            diagnostics,
+        })
+    }
+
     /// The same model in another scalar type (for example `f32` for a microcontroller).
-    pub fn cast<U: Real>(&self) -> Model<U> {
+    pub fn cast<U: Real>(&self) -> Model<U, S> {
         use crate::cast_scalar as c;
         let cast_limits = |l: &limits::JointLimits<T>| limits::JointLimits {
             lower: c(l.lower),
@@ -309,43 +297,42 @@ impl<T: Real> Model<T> {
             velocity: c(l.velocity),
             effort: c(l.effort),
         };
+        // same lengths and capacities as `self`: the pushes cannot overflow
+        let mut joints = S::Joints::<Joint<U>>::empty();
+        for j in self.joints.iter() {
+            let mut out = Joint::new(
+                j.name.clone(),
+                j.kind,
+                j.axis.map(c),
+                j.placement.cast(),
+                cast_limits(&j.limits),
+            );
+            out.inertia = crate::Inertia {
+                mass: c(j.inertia.mass),
+                com: j.inertia.com.map(c),
+                rotational: j.inertia.rotational.map(c),
+            };
+            out.damping = c(j.damping);
+            out.friction = c(j.friction);
+            out.armature = c(j.armature);
+            out.stiffness = c(j.stiffness);
+            out.rest_position = c(j.rest_position);
+            let _ = joints.try_push(out);
+        }
+        let mut frames = S::Frames::<Frame<U>>::empty();
+        for f in self.frames.iter() {
+            let _ = frames.try_push(Frame {
+                name: f.name.clone(),
+                parent: f.parent,
+                placement: f.placement.cast(),
+                kind: f.kind,
+            });
+        }
         Model {
             name: self.name.clone(),
             base_name: self.base_name.clone(),
-            joints: self
-                .joints
-                .iter()
-                .map(|j| {
-                    let mut out = Joint::new(
-                        j.name.clone(),
-                        j.kind,
-                        j.axis.map(c),
-                        j.placement.cast(),
-                        cast_limits(&j.limits),
-                    );
-                    out.inertia = crate::Inertia {
-                        mass: c(j.inertia.mass),
-                        com: j.inertia.com.map(c),
-                        rotational: j.inertia.rotational.map(c),
-                    };
-                    out.damping = c(j.damping);
-                    out.friction = c(j.friction);
-                    out.armature = c(j.armature);
-                    out.stiffness = c(j.stiffness);
-                    out.rest_position = c(j.rest_position);
-                    out
-                })
-                .collect(),
-            frames: self
-                .frames
-                .iter()
-                .map(|f| Frame {
-                    name: f.name.clone(),
-                    parent: f.parent,
-                    placement: f.placement.cast(),
-                    kind: f.kind,
-                })
-                .collect(),
+            joints,
+            frames,
             tip_link: self.tip_link,
             tool_frame: self.tool_frame,
             tool: self.tool.cast(),

@@ -13,15 +13,15 @@ use crate::model::builder::ChainBuilder;
 use crate::model::frame::FrameKind;
 use crate::model::joint::JointKind;
 use crate::model::limits::JointLimits;
+use crate::model::name::Name;
 use crate::model::Model;
 use crate::spatial::{
     inertia::Inertia,
     rotation::{rot_x, rot_z},
     se3::SE3,
 };
+use crate::storage::Storage;
 use crate::Real;
-use alloc::format;
-use alloc::string::String;
 use nalgebra::Vector3;
 
 /// Which DH convention a table follows.
@@ -47,7 +47,7 @@ pub struct DhJoint<T: Real> {
     /// Joint angle offset `θ`.
     pub theta: T,
     /// Joint name (default `joint{i}`).
-    pub name: Option<String>,
+    pub name: Option<Name>,
     /// Limits (default unbounded).
     pub limits: JointLimits<T>,
     /// Inertia of link `i`, expressed in DH frame `i` (default none).
@@ -89,10 +89,20 @@ impl<T: Real> DhJoint<T> {
         self
     }
 
-    /// With a name.
+    /// With a name (without the `alloc` feature, a name longer than
+    /// [`INLINE_NAME_CAPACITY`](crate::model::name::INLINE_NAME_CAPACITY) bytes is shortened).
     pub fn named(mut self, name: &str) -> Self {
-        self.name = Some(name.into());
+        self.name = Some(Name::lossy(name));
         self
+    }
+
+    /// A row from `[a, α, d, θ]`, as a `static` table stores it (compile-time arms):
+    /// `DhJoint::from_row(JointKind::Revolute, PUMA[k])`.
+    pub fn from_row(kind: JointKind, [a, alpha, d, theta]: [T; 4]) -> Self {
+        Self {
+            kind,
+            ..Self::revolute(a, alpha, d, theta)
+        }
     }
 }
 
@@ -128,17 +138,35 @@ impl<T: Real> Model<T> {
         base: Option<SE3<T>>,
         tool: Option<SE3<T>>,
     ) -> Result<Model<T>> {
+        Self::from_dh_in(rows, convention, base, tool)
+    }
+}
+
+impl<T: Real, S: Storage> Model<T, S> {
+    /// [`Model::from_dh`] into storage `S`, for example with no allocator:
+    /// ```
+    /// use limbkin_core::{DhConvention, DhJoint, Fixed, Model};
+    /// let rows = [DhJoint::revolute(1.0_f32, 0.0, 0.0, 0.0), DhJoint::revolute(1.0, 0.0, 0.0, 0.0)];
+    /// let arm = Model::<f32, Fixed<2, 6>>::from_dh_in(&rows, DhConvention::Standard, None, None).unwrap();
+    /// assert_eq!(arm.dof(), 2);
+    /// ```
+    pub fn from_dh_in(
+        rows: &[DhJoint<T>],
+        convention: DhConvention,
+        base: Option<SE3<T>>,
+        tool: Option<SE3<T>>,
+    ) -> Result<Model<T, S>> {
         let base = base.unwrap_or_default();
-        crate::model::builder::check_rigid("base", &base)?;
-        let mut b = ChainBuilder::new().name("dh").base_name("base");
+        crate::model::validate::rigid(|| crate::error::Subject::Base, &base)?;
+        let mut b = ChainBuilder::<T, S>::default().name("dh").base_name("base");
         b = b.frame_on("link0", 0, base, FrameKind::Link);
         // `trailing`: the previous DH frame in the previous joint's frame
         let mut trailing = base;
         for (i, row) in rows.iter().enumerate() {
-            let name = row
-                .name
-                .clone()
-                .unwrap_or_else(|| format!("joint{}", i + 1));
+            let name = match &row.name {
+                Some(n) => n.clone(),
+                None => Name::numbered("joint", i + 1)?,
+            };
             let (placement, link_in_joint) = match convention {
                 DhConvention::Standard => (
                     trailing
@@ -158,7 +186,7 @@ impl<T: Real> Model<T> {
             b = b
                 .joint(&name, row.kind, placement, Vector3::z())
                 .limits(row.limits);
-            let link = format!("link{}", i + 1);
+            let link = Name::numbered("link", i + 1)?;
             if let Some(inertia) = &row.inertia {
                 b = b.body(&link, inertia.transformed(&link_in_joint));
             }
@@ -166,7 +194,7 @@ impl<T: Real> Model<T> {
             trailing = link_in_joint;
         }
         let n = rows.len();
-        b.tip(&format!("link{n}"))
+        b.tip(&Name::numbered("link", n)?)
             .tool(tool.unwrap_or_default())
             .build()
     }

@@ -203,16 +203,13 @@ fn with_line(e: Error, lines: &Lines) -> Error {
                 element: Some(element),
             }
         }
-        Error::InvalidModel(message) => {
+        Error::InvalidModel(mut e) => {
             // validation names the element as `joint "x"` / `link "x"`: add its line
-            let line = lines
-                .iter()
-                .find(|(el, _)| message.contains(el.as_str()))
-                .map(|(_, l)| *l);
-            match line {
-                Some(l) => Error::InvalidModel(format!("{message} (line {l})")),
-                None => Error::InvalidModel(message),
+            if let Some((kind, name)) = e.subject.element() {
+                let key = format!("{kind} {:?}", name.as_str());
+                e.line = lines.get(&key).map(|l| *l as usize);
             }
+            Error::InvalidModel(e)
         }
         other => other,
     }

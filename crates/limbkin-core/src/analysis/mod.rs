@@ -1,0 +1,2 @@
+//! Analysis: what the Jacobian says about an arm at a configuration — singular values,
+//! manipulability, lost directions, ellipsoids and force capacity.
