@@ -80,6 +80,8 @@ pub trait MatrixBuf<T: Real>:
     fn view(&self) -> DMatrixView<'_, T>;
     /// The matrix as a writable view.
     fn view_mut(&mut self) -> DMatrixViewMut<'_, T>;
+    /// The column-major data and its leading dimension (column stride).
+    fn raw(&self) -> (&[T], usize);
 }
 
 /// A `6 × dof` matrix (`Matrix6xX` on the heap): Jacobians, motion subspaces in base axes.
@@ -92,6 +94,10 @@ pub trait JacobianBuf<T: Real>:
     fn view(&self) -> JacobianView<'_, T>;
     /// The matrix as a writable view.
     fn view_mut(&mut self) -> JacobianViewMut<'_, T>;
+    /// The `6 n` entries, column-major.
+    fn as_slice(&self) -> &[T];
+    /// The `6 n` entries, column-major, writable.
+    fn as_mut_slice(&mut self) -> &mut [T];
 }
 
 /// The family of buffer types a model and its workspace use.
@@ -260,6 +266,9 @@ impl<T: Real, const N: usize> MatrixBuf<T> for FixedMatrix<T, N> {
             Dyn(N),
         )
     }
+    fn raw(&self) -> (&[T], usize) {
+        (self.data.as_slice(), N)
+    }
 }
 
 /// A `6 × n` matrix (`n ≤ N`) in an inline `6 × N` array.
@@ -300,6 +309,14 @@ impl<T: Real, const N: usize> JacobianBuf<T> for FixedJacobian<T, N> {
     #[inline]
     fn view_mut(&mut self) -> JacobianViewMut<'_, T> {
         self.data.columns_mut(0, self.n)
+    }
+    #[inline]
+    fn as_slice(&self) -> &[T] {
+        &self.data.as_slice()[..6 * self.n]
+    }
+    #[inline]
+    fn as_mut_slice(&mut self) -> &mut [T] {
+        &mut self.data.as_mut_slice()[..6 * self.n]
     }
 }
 
@@ -390,6 +407,9 @@ mod heap {
         fn view_mut(&mut self) -> DMatrixViewMut<'_, T> {
             self.as_view_mut()
         }
+        fn raw(&self) -> (&[T], usize) {
+            (nalgebra::Matrix::as_slice(self), self.nrows())
+        }
     }
 
     impl<T: Real> JacobianBuf<T> for Matrix6xX<T> {
@@ -404,6 +424,14 @@ mod heap {
         fn view_mut(&mut self) -> JacobianViewMut<'_, T> {
             let n = self.ncols();
             self.columns_mut(0, n)
+        }
+        #[inline]
+        fn as_slice(&self) -> &[T] {
+            nalgebra::Matrix::as_slice(self)
+        }
+        #[inline]
+        fn as_mut_slice(&mut self) -> &mut [T] {
+            nalgebra::Matrix::as_mut_slice(self)
         }
     }
 }

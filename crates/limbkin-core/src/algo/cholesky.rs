@@ -82,3 +82,28 @@ pub fn minv_cholesky<'w, T: Real, S: Storage>(
     }
     Ok(&ws.minv.minv)
 }
+
+/// Solves `A x = b` for a symmetric positive definite `A` in place: `A` becomes its
+/// Cholesky factor `L`, `b` becomes `x` (forward then backward substitution). No allocation.
+pub(crate) fn solve_spd_in_place<T: Real>(
+    a: &mut DMatrixViewMut<'_, T>,
+    b: &mut [T],
+) -> Result<()> {
+    cholesky_in_place(a)?;
+    let n = a.nrows();
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[(i, k)] * b[k];
+        }
+        b[i] = s / a[(i, i)];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in i + 1..n {
+            s -= a[(k, i)] * b[k];
+        }
+        b[i] = s / a[(i, i)];
+    }
+    Ok(())
+}

@@ -6,7 +6,11 @@
 //! runs any of them (or a closure) the same way. Controllers own their scratch (a
 //! computed-torque controller owns a workspace), so running one allocates nothing.
 
+pub mod ik;
+pub mod inverse;
 pub mod joint_space;
+pub mod path;
+pub mod resolved_rate;
 
 use crate::error::Result;
 use crate::model::Model;

@@ -152,3 +152,50 @@ pub fn matrix_to_axis_angle<T: Real>(r: &Matrix3<T>) -> (Vector3<T>, T) {
         None => (Vector3::x(), T::zero()),
     }
 }
+
+/// The rotation vector `log(R) = θ a` (axis `a` times angle `θ ∈ [0, π]`), accurate near
+/// `θ = 0` (series) and near `θ = π` (from the symmetric part of `R`), as the orientation
+/// error of inverse kinematics and resolved-rate control needs
+/// (Murray, Li & Sastry 1994, §2.2.2).
+///
+/// # Example
+/// ```
+/// use limbkin_core::spatial::rotation::{log3, axis_angle_to_matrix};
+/// use nalgebra::Vector3;
+/// let r = axis_angle_to_matrix(&Vector3::z(), 3.0);
+/// assert!((log3(&r) - Vector3::new(0.0, 0.0, 3.0)).norm() < 1e-14);
+/// ```
+pub fn log3<T: Real>(r: &Matrix3<T>) -> Vector3<T> {
+    let (one, two) = (T::one(), T::one() + T::one());
+    // w = 2 sin θ a
+    let w = Vector3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    );
+    let s = w.norm() / two;
+    let c = ((r[(0, 0)] + r[(1, 1)] + r[(2, 2)] - one) / two).clamp(-one, one);
+    let theta = s.atan2(c);
+    let small: T = nalgebra::convert(1e-4);
+    if theta < small {
+        // θ / (2 sin θ) = ½ (1 + θ²/6 + …)
+        return w * ((one + theta * theta / nalgebra::convert(6.0)) / two);
+    }
+    if c > nalgebra::convert(-0.5) {
+        return w * (theta / (two * s));
+    }
+    // near π: (R + Rᵀ)/2 − cos θ I = (1 − cos θ) a aᵀ
+    let b = (r + r.transpose()) / two - Matrix3::identity() * c;
+    let k = if b[(0, 0)] >= b[(1, 1)] && b[(0, 0)] >= b[(2, 2)] {
+        0
+    } else if b[(1, 1)] >= b[(2, 2)] {
+        1
+    } else {
+        2
+    };
+    let mut a: Vector3<T> = b.column(k) / (b[(k, k)] * (one - c)).sqrt();
+    if a.dot(&w) < T::zero() {
+        a = -a;
+    }
+    a.normalize() * theta
+}

@@ -1,0 +1,381 @@
+//! Inverse kinematics: the joint positions that put a frame at a target position,
+//! orientation or pose, by damped least squares with error-scaled damping.
+//!
+//! With the error `e = [p_d − p; log(R_d Rᵀ)]` (base axes, the orientation part as a
+//! rotation vector), the LOCAL_WORLD_ALIGNED Jacobian `J` of the task rows and
+//! `E = ½ eᵀ e`, each Levenberg–Marquardt iteration solves
+//! ```text
+//! (Jᵀ J + λ I) Δq = Jᵀ e,      λ = E + w_n        (Sugihara 2011, "error-damped LM")
+//!                              λ = λ₀ E            (Chan & Lawrence 1988)
+//! ```
+//! and accepts `q + Δq` (projected into the joint limits) when it lowers `E`; otherwise
+//! the damping grows tenfold and the step is tried again. When an attempt stalls or runs
+//! out of iterations, the solver restarts from a random configuration within the limits
+//! (seeded, so a solve is reproducible). Both damping rules are those the Robotics
+//! Toolbox for Python benchmarks as its fastest numerical IK (Haviland & Corke 2023).
+
+use crate::algo::cholesky::solve_spd_in_place;
+use crate::algo::jacobian::frame_jacobian_unchecked;
+use crate::error::{Error, Result};
+use crate::model::frame::FrameId;
+use crate::model::{Model, Reference};
+use crate::rng::SplitMix64;
+use crate::spatial::{rotation::log3, se3::SE3};
+use crate::storage::{DefaultStorage, MatrixBuf, Storage, VectorBuf};
+use crate::workspace::Workspace;
+use crate::Real;
+use nalgebra::Vector6;
+
+/// What the target constrains.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IkTask {
+    /// The frame's origin only (3 rows).
+    Position,
+    /// The frame's orientation only (3 rows).
+    Orientation,
+    /// Both (6 rows).
+    Pose,
+}
+
+/// The damping rule of the Levenberg–Marquardt step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum IkDamping<T: Real> {
+    /// `λ = E + w_n` (Sugihara 2011); `w_n` small (default `1e-3`).
+    Sugihara {
+        /// The constant term.
+        w_n: T,
+    },
+    /// `λ = λ₀ E` (Chan & Lawrence 1988).
+    Chan {
+        /// The scale (default `1.0`).
+        lambda0: T,
+    },
+}
+
+/// Solver options.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IkConfig<T: Real> {
+    /// What the target constrains.
+    pub task: IkTask,
+    /// Position tolerance (m).
+    pub tol_position: T,
+    /// Orientation tolerance (rad).
+    pub tol_orientation: T,
+    /// Iterations per attempt.
+    pub max_iterations: usize,
+    /// Random restarts after the first attempt.
+    pub restarts: usize,
+    /// Seed of the restarts.
+    pub seed: u64,
+    /// Damping rule.
+    pub damping: IkDamping<T>,
+    /// Keep `q` within the position limits (projection after each step).
+    pub respect_limits: bool,
+}
+
+impl<T: Real> Default for IkConfig<T> {
+    /// Pose task, 1e-9 m and 1e-9 rad, 100 iterations, 50 restarts, seed 0, Sugihara
+    /// damping with `w_n = 1e-3`, within the limits.
+    fn default() -> Self {
+        Self {
+            task: IkTask::Pose,
+            tol_position: nalgebra::convert(1e-9),
+            tol_orientation: nalgebra::convert(1e-9),
+            max_iterations: 100,
+            restarts: 50,
+            seed: 0,
+            damping: IkDamping::Sugihara {
+                w_n: nalgebra::convert(1e-3),
+            },
+            respect_limits: true,
+        }
+    }
+}
+
+/// The outcome of a solve (also returned when it fails).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IkReport<T: Real> {
+    /// Both residuals are within the tolerances.
+    pub converged: bool,
+    /// Iterations done over all attempts.
+    pub iterations: usize,
+    /// Restarts used.
+    pub restarts: usize,
+    /// `|p_d − p|` at the returned `q` (m).
+    pub position_error: T,
+    /// `|log(R_d Rᵀ)|` at the returned `q` (rad).
+    pub orientation_error: T,
+}
+
+/// A reusable IK solver: owns its workspace and its scratch, so a solve allocates nothing
+/// (in heap storage, [`IkSolver::new`] allocates once).
+#[derive(Clone, Debug)]
+pub struct IkSolver<T: Real, S: Storage = DefaultStorage> {
+    /// Options.
+    pub config: IkConfig<T>,
+    ws: Workspace<T, S>,
+    /// `Jᵀ J + λ I`, then its Cholesky factor.
+    normal: S::Matrix<T>,
+    /// `Jᵀ e`, then the step `Δq`.
+    step: S::Vector<T>,
+    /// The current iterate.
+    q: S::Vector<T>,
+    /// The trial iterate.
+    trial: S::Vector<T>,
+}
+
+impl<T: Real, S: Storage> IkSolver<T, S> {
+    /// A solver for `model`.
+    pub fn new(model: &Model<T, S>, config: IkConfig<T>) -> Self {
+        let n = model.dof();
+        let v =
+            || S::Vector::<T>::zeros(n).unwrap_or_else(|| S::Vector::<T>::zeros(0).expect("empty"));
+        Self {
+            config,
+            ws: Workspace::new(model),
+            normal: S::Matrix::<T>::zeros(n)
+                .unwrap_or_else(|| S::Matrix::<T>::zeros(0).expect("empty")),
+            step: v(),
+            q: v(),
+            trial: v(),
+        }
+    }
+
+    /// Solves for `frame` reaching `target` (a pose in the base frame; for
+    /// [`IkTask::Position`] only its translation counts, for [`IkTask::Orientation`] only
+    /// its rotation), starting from `q0`, writing the best `q` found into `q_out`. A solve
+    /// that does not converge still returns its report (and the best `q`).
+    ///
+    /// # Example: a planar 2R arm reaching (1, 1)
+    /// ```
+    /// use limbkin_core::{DhConvention, DhJoint, Model, SE3};
+    /// use limbkin_core::control::ik::{IkConfig, IkSolver, IkTask};
+    /// use nalgebra::Vector3;
+    /// let rows = [DhJoint::revolute(1.0, 0.0, 0.0, 0.0), DhJoint::revolute(1.0, 0.0, 0.0, 0.0)];
+    /// let model: Model<f64> = Model::from_dh(&rows, DhConvention::Standard, None, None).unwrap();
+    /// let config = IkConfig { task: IkTask::Position, ..IkConfig::default() };
+    /// let mut ik = IkSolver::new(&model, config);
+    /// let mut q = [0.0; 2];
+    /// let target = SE3::from_translation(Vector3::new(1.0, 1.0, 0.0));
+    /// let report = ik.solve(&model, &target, model.tip(), &[0.3, 0.5], &mut q).unwrap();
+    /// assert!(report.converged && report.position_error < 1e-9);
+    /// // (1, 1) is reached with the elbow at ±90°
+    /// assert!((q[1].abs() - core::f64::consts::FRAC_PI_2).abs() < 1e-8);
+    /// ```
+    pub fn solve(
+        &mut self,
+        model: &Model<T, S>,
+        target: &SE3<T>,
+        frame: FrameId,
+        q0: &[T],
+        q_out: &mut [T],
+    ) -> Result<IkReport<T>> {
+        let n = model.dof();
+        model.frame(frame)?;
+        crate::error::check_state(model, &self.ws, q0)?;
+        if q_out.len() != n {
+            return Err(Error::DimensionMismatch {
+                argument: "q_out",
+                expected: n,
+                got: q_out.len(),
+            });
+        }
+        if !target.is_finite() {
+            return Err(Error::NonFinite {
+                argument: "target",
+                index: 0,
+            });
+        }
+        let c = self.config;
+        let positive = |x: T| x.is_finite() && x > T::zero();
+        if !positive(c.tol_position) || !positive(c.tol_orientation) {
+            return Err(Error::InvalidArgument {
+                argument: "tol",
+                requirement: "must be finite and > 0",
+            });
+        }
+        let damping_ok = match c.damping {
+            IkDamping::Sugihara { w_n } => w_n.is_finite() && w_n >= T::zero(),
+            IkDamping::Chan { lambda0 } => positive(lambda0),
+        };
+        if !damping_ok {
+            return Err(Error::InvalidArgument {
+                argument: "damping",
+                requirement: "w_n must be finite and >= 0, lambda0 finite and > 0",
+            });
+        }
+        let mut rng = SplitMix64::new(c.seed);
+        self.q.as_mut_slice().copy_from_slice(q0);
+        if c.respect_limits {
+            clamp_to_limits(model, self.q.as_mut_slice());
+        }
+        let mut best = IkReport {
+            converged: false,
+            iterations: 0,
+            restarts: 0,
+            position_error: T::max_value().unwrap_or_else(T::one),
+            orientation_error: T::max_value().unwrap_or_else(T::one),
+        };
+        let mut best_cost = T::max_value().unwrap_or_else(T::one);
+        let mut iterations = 0;
+        for attempt in 0..=c.restarts {
+            if attempt > 0 {
+                for (k, joint) in model.joints().iter().enumerate() {
+                    self.q[k] = rng.joint_position(joint);
+                }
+            }
+            let (report, cost) = self.attempt(model, target, frame, &mut iterations)?;
+            if cost < best_cost {
+                best_cost = cost;
+                best = report;
+                q_out.copy_from_slice(self.q.as_slice());
+            }
+            best.restarts = attempt;
+            if report.converged {
+                break;
+            }
+        }
+        best.iterations = iterations;
+        Ok(best)
+    }
+
+    /// One attempt from `self.q`; returns its report and final cost `E`.
+    fn attempt(
+        &mut self,
+        model: &Model<T, S>,
+        target: &SE3<T>,
+        frame: FrameId,
+        iterations: &mut usize,
+    ) -> Result<(IkReport<T>, T)> {
+        let c = self.config;
+        let n = model.dof();
+        let half: T = nalgebra::convert(0.5);
+        let ten: T = nalgebra::convert(10.0);
+        let (rows_from, rows_to) = match c.task {
+            IkTask::Position => (0, 3),
+            IkTask::Orientation => (3, 6),
+            IkTask::Pose => (0, 6),
+        };
+        let mut e = task_error(model, &mut self.ws, target, frame, self.q.as_slice(), true);
+        let mut cost = half * e.rows(rows_from, rows_to - rows_from).norm_squared();
+        let mut boost = T::one();
+        for _ in 0..c.max_iterations {
+            if self.converged(&e) {
+                break;
+            }
+            *iterations += 1;
+            let lambda = boost
+                * match c.damping {
+                    IkDamping::Sugihara { w_n } => cost + w_n,
+                    IkDamping::Chan { lambda0 } => lambda0 * cost,
+                };
+            // Jᵀ J + λ I and Jᵀ e over the task rows (J is in ws.jac.jacobian from `error`)
+            let j = &self.ws.jac.jacobian;
+            for a in 0..n {
+                let mut g = T::zero();
+                for r in rows_from..rows_to {
+                    g += j[(r, a)] * e[r];
+                }
+                self.step[a] = g;
+                for b in a..n {
+                    let mut s = T::zero();
+                    for r in rows_from..rows_to {
+                        s += j[(r, a)] * j[(r, b)];
+                    }
+                    self.normal[(a, b)] = s;
+                    self.normal[(b, a)] = s;
+                }
+                self.normal[(a, a)] += lambda;
+            }
+            if solve_spd_in_place(&mut self.normal.view_mut(), self.step.as_mut_slice()).is_err() {
+                boost *= ten;
+                continue;
+            }
+            for k in 0..n {
+                self.trial[k] = self.q[k] + self.step[k];
+            }
+            if c.respect_limits {
+                clamp_to_limits(model, self.trial.as_mut_slice());
+            }
+            let e_trial = task_error(
+                model,
+                &mut self.ws,
+                target,
+                frame,
+                self.trial.as_slice(),
+                false,
+            );
+            let cost_trial = half * e_trial.rows(rows_from, rows_to - rows_from).norm_squared();
+            if cost_trial < cost {
+                core::mem::swap(&mut self.q, &mut self.trial);
+                e = task_error(model, &mut self.ws, target, frame, self.q.as_slice(), true);
+                cost = cost_trial;
+                boost = T::one();
+            } else {
+                boost *= ten;
+                let huge: T = nalgebra::convert(1e12);
+                if boost > huge {
+                    break; // stalled: a local minimum or a limit; restart
+                }
+            }
+        }
+        let report = IkReport {
+            converged: self.converged(&e),
+            iterations: 0,
+            restarts: 0,
+            position_error: e.fixed_rows::<3>(0).norm(),
+            orientation_error: e.fixed_rows::<3>(3).norm(),
+        };
+        Ok((report, cost))
+    }
+
+    fn converged(&self, e: &Vector6<T>) -> bool {
+        let (p, o) = (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm());
+        match self.config.task {
+            IkTask::Position => p <= self.config.tol_position,
+            IkTask::Orientation => o <= self.config.tol_orientation,
+            IkTask::Pose => p <= self.config.tol_position && o <= self.config.tol_orientation,
+        }
+    }
+}
+
+/// The error `[p_d − p; log(R_d Rᵀ)]` of `frame` at `q` (base axes); with `jacobian`,
+/// also its LOCAL_WORLD_ALIGNED Jacobian into `ws.jac.jacobian`.
+pub(crate) fn task_error<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &mut Workspace<T, S>,
+    target: &SE3<T>,
+    frame: FrameId,
+    q: &[T],
+    jacobian: bool,
+) -> Vector6<T> {
+    let pose = if jacobian {
+        frame_jacobian_unchecked(
+            model,
+            &mut ws.kin,
+            &mut ws.jac,
+            q,
+            frame,
+            Reference::LocalWorldAligned,
+        );
+        ws.kin.o_m_f[frame.0]
+    } else {
+        crate::algo::kinematics::forward_kinematics_unchecked(model, &mut ws.kin, q);
+        ws.frame_placement(model, frame)
+    };
+    let dp = target.translation - pose.translation;
+    let dr = log3(&(target.rotation * pose.rotation.transpose()));
+    Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+}
+
+/// Projects `q` into the joints' position limits.
+pub(crate) fn clamp_to_limits<T: Real, S: Storage>(model: &Model<T, S>, q: &mut [T]) {
+    for (k, joint) in model.joints().iter().enumerate() {
+        let l = &joint.limits;
+        if q[k] < l.lower {
+            q[k] = l.lower;
+        } else if q[k] > l.upper {
+            q[k] = l.upper;
+        }
+    }
+}
