@@ -158,3 +158,12 @@ pub fn test_models() -> Vec<(&'static str, Model<f64>)> {
         ("gantry", gantry()),
     ]
 }
+
+/// The lecture's planar 2R arm (standard DH, links `l1`, `l2` along x, joints about z).
+pub fn planar_2r(l1: f64, l2: f64) -> Model<f64> {
+    let rows = [
+        DhJoint::revolute(l1, 0.0, 0.0, 0.0),
+        DhJoint::revolute(l2, 0.0, 0.0, 0.0),
+    ];
+    Model::from_dh(&rows, DhConvention::Standard, None, None).unwrap()
+}

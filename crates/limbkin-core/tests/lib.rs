@@ -2,13 +2,17 @@
 
 mod common;
 
+mod analysis;
+
 mod conventions;
 mod dh_vs_urdf;
 mod dynamics;
 mod finite_differences;
+mod ik;
 mod lecture_dynamics;
 mod model_building;
 mod no_alloc;
+mod resolved_rate;
 mod scalar_f32;
 mod spatial_identities;
 mod storage;

@@ -116,8 +116,55 @@ fn building_a_fixed_capacity_model_and_workspace_does_not_allocate() {
 }
 
 fn every_algorithm_allocates_nothing<S: Storage>(model: &Model<f64, S>) {
+    use limbkin_core::analysis::scan::{singularity_scan, ScanConfig, SingularityScanner};
+    use limbkin_core::analysis::singularity::{singularity, JacobianSvd};
+    use limbkin_core::analysis::statics::{force_capacity, wrench_from_torques, wrench_torques};
+    use limbkin_core::analysis::task::Task;
+    use limbkin_core::control::ik::{IkConfig, IkSolver};
+    use limbkin_core::control::inverse::{joint_velocities, InverseMethod, InverseOptions};
+    use limbkin_core::control::path::{Curve, Path, Profile};
+    use limbkin_core::control::resolved_rate::{
+        follow_path, path_samples, PathRecord, RateTarget, ResolvedRate,
+    };
+    use nalgebra::Vector3;
     let model = model.clone();
     let mut ws = Workspace::new(&model);
+    // the solvers own their scratch: made before counting
+    let mut svd = JacobianSvd::new(&model);
+    let mut rr = ResolvedRate::new(
+        &model,
+        InverseMethod::Adaptive {
+            threshold: 0.05,
+            max_damping: 0.05,
+        },
+        1.0,
+    );
+    let mut ik = IkSolver::new(
+        &model,
+        IkConfig {
+            restarts: 2,
+            ..IkConfig::default()
+        },
+    );
+    let mut scanner = SingularityScanner::new(&model);
+    let points = [
+        Vector3::new(0.3, 0.1, 0.5),
+        Vector3::new(0.3, -0.1, 0.5),
+        Vector3::new(0.4, -0.1, 0.4),
+    ];
+    let path = Path::new(
+        Curve::Waypoints(&points),
+        0.5,
+        Profile::Trapezoidal { acceleration: 2.0 },
+    )
+    .unwrap();
+    let samples = path_samples(&path, 0.01);
+    let mut rec: Vec<Vec<f64>> = [1, 7, 7, 3, 3, 1, 1, 1, 1]
+        .iter()
+        .map(|w| vec![0.0; w * samples])
+        .collect();
+    let (mut scan_q, mut scan_sigma) = (vec![0.0; 7 * 4], vec![0.0; 4]);
+    let (mut qd7, mut q_ik, mut wrench6) = ([0.0; 7], [0.0; 7], [0.0; 6]);
     let mut rng = Rng::new(5);
     let (q, qd) = (rng.configuration(&panda()), rng.vector(7, 1.0));
     let frame = model.frame_id("panda_link4").unwrap();
@@ -192,6 +239,132 @@ fn every_algorithm_allocates_nothing<S: Storage>(model: &Model<f64, S>) {
                 out,
             )
             .unwrap();
+            // the Jacobian put to work
+            for task in [
+                Task::FULL,
+                Task::LINEAR,
+                Task::from_rows(&[0, 1, 5]).unwrap(),
+            ] {
+                singularity(
+                    &model,
+                    &mut ws,
+                    &mut svd,
+                    &q,
+                    model.tip(),
+                    Reference::LocalWorldAligned,
+                    &task,
+                    None,
+                )
+                .unwrap();
+            }
+            for method in [
+                InverseMethod::Pinv { rcond: None },
+                InverseMethod::Dls { damping: 0.1 },
+                InverseMethod::Adaptive {
+                    threshold: 0.1,
+                    max_damping: 0.1,
+                },
+            ] {
+                let options = InverseOptions {
+                    weights: Some(&[1.0, 2.0, 1.0, 2.0, 1.0, 2.0, 1.0]),
+                    null_velocity: Some(&qd),
+                };
+                joint_velocities(
+                    &model,
+                    &mut ws,
+                    &mut svd,
+                    &q,
+                    model.tip(),
+                    Reference::LocalWorldAligned,
+                    &Task::FULL,
+                    &[0.1, 0.0, 0.2, 0.0, 0.1, 0.0],
+                    &method,
+                    options,
+                    &mut qd7,
+                )
+                .unwrap();
+            }
+            let target = RateTarget::Position {
+                position: Vector3::new(0.3, 0.1, 0.5),
+                velocity: Vector3::new(0.0, 0.1, 0.0),
+            };
+            rr.step(&model, &mut ws, &q, model.tip(), &target, &mut qd7)
+                .unwrap();
+            let [t, rq, rqd, xd, x, e, smin, man, scale] = &mut rec[..] else {
+                unreachable!()
+            };
+            let record = PathRecord {
+                t,
+                q: rq,
+                qd: rqd,
+                x_desired: xd,
+                x,
+                error: e,
+                sigma_min: smin,
+                manipulability: man,
+                scale,
+            };
+            follow_path(
+                &model,
+                &mut ws,
+                &mut rr,
+                &q,
+                &path,
+                0.01,
+                model.tip(),
+                record,
+            )
+            .unwrap();
+            let goal =
+                limbkin_core::algo::kinematics::frame_placement(&model, &mut ws, &qd, model.tip())
+                    .unwrap();
+            ik.solve(&model, &goal, model.tip(), &q, &mut q_ik).unwrap();
+            let config = ScanConfig {
+                samples: 50,
+                threshold: 1e-3,
+                joints: None,
+                seed: 3,
+                refine: true,
+                dedup_tol: 1e-3,
+                frame: model.tip(),
+                reference: Reference::LocalWorldAligned,
+                task: Task::FULL,
+            };
+            singularity_scan(
+                &model,
+                &mut ws,
+                &mut scanner,
+                &q,
+                &config,
+                &mut scan_q,
+                &mut scan_sigma,
+            )
+            .unwrap();
+            let w = Force::new(Vector3::new(1.0, 2.0, 3.0), Vector3::zeros());
+            wrench_torques(
+                &model,
+                &mut ws,
+                &q,
+                model.tip(),
+                Reference::Local,
+                &w,
+                true,
+                &mut per_body,
+            )
+            .unwrap();
+            wrench_from_torques(
+                &model,
+                &mut ws,
+                &mut svd,
+                &q,
+                model.tip(),
+                Reference::LocalWorldAligned,
+                &Task::FULL,
+                &qd,
+                &mut wrench6,
+            )
+            .unwrap();
+            force_capacity(&model, &mut ws, &q, model.tip(), &Vector3::z(), true).unwrap();
             // error paths with a fixed message do not allocate either
             assert!(forward_kinematics(&model, &mut ws, &q[..3]).is_err());
         }

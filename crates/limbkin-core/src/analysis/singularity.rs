@@ -54,7 +54,7 @@ pub struct SingularityInfo<T: Real> {
     pub sigma_min: T,
     /// `√det(J Jᵀ)`.
     pub manipulability: T,
-    /// `σ_max / σ_min` (∞ at a singularity).
+    /// `σ_max / σ_min`; ∞ at a singularity (rank < m).
     pub condition: T,
     /// `rank < m`: some task direction cannot be moved in.
     pub is_singular: bool,
@@ -195,7 +195,7 @@ impl<T: Real, S: Storage> JacobianSvd<T, S> {
         } else {
             self.sigma.iter().take(m).fold(T::one(), |p, s| p * *s)
         };
-        let condition = if sigma_min > T::zero() {
+        let condition = if self.rank == m && sigma_min > T::zero() {
             sigma_max / sigma_min
         } else {
             T::one() / T::zero()

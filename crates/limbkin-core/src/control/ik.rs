@@ -9,7 +9,9 @@
 //!                              λ = λ₀ E            (Chan & Lawrence 1988)
 //! ```
 //! and accepts `q + Δq` (projected into the joint limits) when it lowers `E`; otherwise
-//! the damping grows tenfold and the step is tried again. When an attempt stalls or runs
+//! the damping grows tenfold and the step is tried again (Levenberg's rule: after a
+//! success it shrinks tenfold, down to 10⁻⁶ of the rule's value, so that the last
+//! iterations are Gauss–Newton steps and converge quadratically to 1e-9). When an attempt stalls or runs
 //! out of iterations, the solver restarts from a random configuration within the limits
 //! (seeded, so a solve is reproducible). Both damping rules are those the Robotics
 //! Toolbox for Python benchmarks as its fastest numerical IK (Haviland & Corke 2023).
@@ -310,7 +312,11 @@ impl<T: Real, S: Storage> IkSolver<T, S> {
                 core::mem::swap(&mut self.q, &mut self.trial);
                 e = task_error(model, &mut self.ws, target, frame, self.q.as_slice(), true);
                 cost = cost_trial;
-                boost = T::one();
+                // Levenberg's rule: trust the model more after a success (down to a
+                // millionth of the rule's damping, so that the last iterations are
+                // Gauss–Newton and converge quadratically)
+                let floor: T = nalgebra::convert(1e-6);
+                boost = (boost / ten).max(floor);
             } else {
                 boost *= ten;
                 let huge: T = nalgebra::convert(1e12);
