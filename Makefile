@@ -10,7 +10,7 @@ MATURIN     := $(VENV)/bin/maturin
 export VIRTUAL_ENV := $(abspath $(VENV))
 NO_STD_TARGET := thumbv7em-none-eabihf
 
-.PHONY: demo test develop rust-test no-std python-test bench compare clean
+.PHONY: demo test develop rust-test no-std mcu python-test bench compare clean
 
 $(VENV)/.created:
 	$(PYTHON) -m venv $(VENV)
@@ -35,10 +35,27 @@ rust-test:
 
 no-std:
 	cargo build -p limbkin-core --no-default-features --features libm
+	@# no allocator in the dependency graph of the no-alloc build
+	@if cargo tree -p limbkin-core --no-default-features --features libm -e features,normal 2>/dev/null \
+		| grep -E 'feature "(alloc|std)"'; then \
+		echo "error: alloc or std is enabled in the no-alloc build (above)"; exit 1; \
+	fi
+	@rustup target list --installed 2>/dev/null | grep -qx $(NO_STD_TARGET) \
+		|| rustup target add $(NO_STD_TARGET) \
+		|| echo "note: rustup target add $(NO_STD_TARGET) failed"
 	@if rustup target list --installed 2>/dev/null | grep -qx $(NO_STD_TARGET); then \
 		cargo build -p limbkin-core --no-default-features --features libm --target $(NO_STD_TARGET); \
 	else \
-		echo "skipping the $(NO_STD_TARGET) build: that target is not installed (rustup target add $(NO_STD_TARGET))"; \
+		echo "skipping the $(NO_STD_TARGET) build: that target is not installed and could not be added"; \
+	fi
+
+# the no-allocator firmware on an emulated Cortex-M4 (QEMU), compared with the f64 host build
+mcu:
+	examples/mcu/run.sh
+	@if [ -f examples/mcu/target/qemu-output.txt ]; then \
+		cargo run -q --release -p limbkin-core --example mcu_reference -- examples/mcu/target/qemu-output.txt; \
+	else \
+		echo "mcu: no firmware output to compare (skipped above)"; \
 	fi
 
 python-test: $(VENV)/.test-deps develop
@@ -46,7 +63,7 @@ python-test: $(VENV)/.test-deps develop
 	$(PY) -m mypy python/limbkin
 	$(PY) -m pytest -q python/tests README.md
 
-test: $(VENV)/.test-deps rust-test no-std python-test
+test: $(VENV)/.test-deps rust-test no-std mcu python-test
 
 bench:
 	cargo bench -p limbkin-benches

@@ -8,6 +8,7 @@ mod conventions;
 mod dh_vs_urdf;
 mod dynamics;
 mod finite_differences;
+mod firmware_arm;
 mod ik;
 mod lecture_dynamics;
 mod model_building;

@@ -2,7 +2,7 @@
 //!
 //! Samples configurations of the chosen joints (the others stay at `q_base`) uniformly
 //! within their limits (`[−π, π]` where unbounded), evaluates `σ_min` of the task
-//! Jacobian, and refines the lowest [`REFINE_FRACTION`] of the samples (found with a
+//! Jacobian, and refines the lowest [`REFINE_PERCENT`] % of the samples (found with a
 //! histogram of `log σ_min` in a first pass over the same seeded samples, so nothing is
 //! stored) to a local minimum of `σ_min` by a Gauss–Newton step on the chosen joints, `Δq = −σ ∇σ / |∇σ|²` (the root of
 //! the linearization; `σ_min` behaves like the distance to the singular set near it), the
@@ -69,8 +69,8 @@ impl<T: Real, S: Storage> SingularityScanner<T, S> {
     }
 }
 
-/// The fraction of samples refined (those with the lowest `σ_min`).
-pub const REFINE_FRACTION: f64 = 0.05;
+/// The percentage of samples refined (those with the lowest `σ_min`).
+pub const REFINE_PERCENT: usize = 5;
 /// Histogram of `log10 σ_min` for the refinement cut-off: bins of 0.25 decades over
 /// `[10^-16, 10^4)`.
 const HISTOGRAM_BINS: usize = 80;
@@ -166,13 +166,14 @@ pub fn singularity_scan<T: Real, S: Storage>(
             let bin = ((decades + 16.0) * 4.0).clamp(0.0, (HISTOGRAM_BINS - 1) as f64) as usize;
             counts[bin] += 1;
         }
-        let wanted = (config.samples as f64 * REFINE_FRACTION).ceil() as usize;
+        let wanted = (config.samples * REFINE_PERCENT).div_ceil(100);
         let mut total = 0;
         for (bin, c) in counts.iter().enumerate() {
             total += c;
             if total >= wanted {
-                let edge = (bin as f64 + 1.0) / 4.0 - 16.0;
-                prefilter = prefilter.max(nalgebra::convert(10f64.powf(edge)));
+                let edge: T = nalgebra::convert((bin as f64 + 1.0) / 4.0 - 16.0);
+                let ten: T = nalgebra::convert(10.0);
+                prefilter = prefilter.max(ten.powf(edge));
                 break;
             }
         }
