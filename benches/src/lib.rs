@@ -41,3 +41,32 @@ pub fn state(n: usize, seed: u64) -> Vec<f64> {
         })
         .collect()
 }
+
+/// `count` reachable IK targets (FK of random configurations within the limits) with
+/// random starts within the limits.
+pub fn ik_targets(
+    model: &Model<f64>,
+    count: usize,
+    seed: u64,
+) -> Vec<(limbkin_core::SE3<f64>, Vec<f64>)> {
+    let mut rng = limbkin_core::rng::SplitMix64::new(seed);
+    let mut ws = limbkin_core::Workspace::new(model);
+    (0..count)
+        .map(|_| {
+            let goal: Vec<f64> = model
+                .joints()
+                .iter()
+                .map(|j| rng.joint_position(j))
+                .collect();
+            let start: Vec<f64> = model
+                .joints()
+                .iter()
+                .map(|j| rng.joint_position(j))
+                .collect();
+            let pose =
+                limbkin_core::algo::kinematics::frame_placement(model, &mut ws, &goal, model.tip())
+                    .expect("in range");
+            (pose, start)
+        })
+        .collect()
+}

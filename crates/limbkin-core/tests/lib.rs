@@ -11,6 +11,7 @@ mod finite_differences;
 mod firmware_arm;
 mod ik;
 mod lecture_dynamics;
+mod linalg;
 mod model_building;
 mod no_alloc;
 mod resolved_rate;

@@ -11,7 +11,9 @@
 //! and accepts `q + Δq` (projected into the joint limits) when it lowers `E`; otherwise
 //! the damping grows tenfold and the step is tried again (Levenberg's rule: after a
 //! success it shrinks tenfold, down to 10⁻⁶ of the rule's value, so that the last
-//! iterations are Gauss–Newton steps and converge quadratically to 1e-9). When an attempt stalls or runs
+//! iterations are Gauss–Newton steps and converge quadratically to 1e-9). An attempt
+//! whose `E` does not halve within 5 iterations is stalled (a local minimum, or pressed
+//! against a limit) and gives way to a restart. When an attempt stalls or runs
 //! out of iterations, the solver restarts from a random configuration within the limits
 //! (seeded, so a solve is reproducible). Both damping rules are those the Robotics
 //! Toolbox for Python benchmarks as its fastest numerical IK (Haviland & Corke 2023).
@@ -53,6 +55,13 @@ pub enum IkDamping<T: Real> {
         lambda0: T,
     },
 }
+
+/// The damping multiplier of an attempt's first step: the rule's own damping (×10 after a rejection, ÷10 after a
+/// success, floor 1e-6).
+const INITIAL_BOOST: f64 = 1.0;
+/// Iterations over which `E` must at least halve, else the attempt restarts (5: measured
+/// fastest on UR5 and Panda among 3–15, see BENCHMARKS.md).
+const STALL_WINDOW: usize = 5;
 
 /// Solver options.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -260,10 +269,26 @@ impl<T: Real, S: Storage> IkSolver<T, S> {
         };
         let mut e = task_error(model, &mut self.ws, target, frame, self.q.as_slice(), true);
         let mut cost = half * e.rows(rows_from, rows_to - rows_from).norm_squared();
-        let mut boost = T::one();
-        for _ in 0..c.max_iterations {
+        // the first step trusts the linearization as the rule says; rejections raise it
+        let mut boost: T = nalgebra::convert(INITIAL_BOOST);
+        // the jacobian in ws.jac is the one at self.q (false after a rejected trial)
+        let mut jacobian_at_q = true;
+        let mut cost_checkpoint = cost;
+        for it in 0..c.max_iterations {
             if self.converged(&e) {
                 break;
+            }
+            // stalled: less than a halving of E over STALL_WINDOW iterations means a local
+            // minimum or a joint limit; better to restart than to crawl
+            if it > 0 && it % STALL_WINDOW == 0 {
+                if cost > cost_checkpoint * half {
+                    break;
+                }
+                cost_checkpoint = cost;
+            }
+            if !jacobian_at_q {
+                e = task_error(model, &mut self.ws, target, frame, self.q.as_slice(), true);
+                jacobian_at_q = true;
             }
             *iterations += 1;
             let lambda = boost
@@ -299,18 +324,19 @@ impl<T: Real, S: Storage> IkSolver<T, S> {
             if c.respect_limits {
                 clamp_to_limits(model, self.trial.as_mut_slice());
             }
+            // the trial's error and Jacobian (kept if the trial is accepted)
             let e_trial = task_error(
                 model,
                 &mut self.ws,
                 target,
                 frame,
                 self.trial.as_slice(),
-                false,
+                true,
             );
             let cost_trial = half * e_trial.rows(rows_from, rows_to - rows_from).norm_squared();
             if cost_trial < cost {
                 core::mem::swap(&mut self.q, &mut self.trial);
-                e = task_error(model, &mut self.ws, target, frame, self.q.as_slice(), true);
+                e = e_trial;
                 cost = cost_trial;
                 // Levenberg's rule: trust the model more after a success (down to a
                 // millionth of the rule's damping, so that the last iterations are
@@ -318,6 +344,7 @@ impl<T: Real, S: Storage> IkSolver<T, S> {
                 let floor: T = nalgebra::convert(1e-6);
                 boost = (boost / ten).max(floor);
             } else {
+                jacobian_at_q = false;
                 boost *= ten;
                 let huge: T = nalgebra::convert(1e12);
                 if boost > huge {

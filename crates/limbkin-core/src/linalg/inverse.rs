@@ -154,7 +154,8 @@ fn pinv_threshold<T: RealField + Copy>(
 /// Moore–Penrose solve `x = A⁺ b` from an SVD of the `m x n` matrix `A`.
 ///
 /// Singular values `σ_i <= rcond · σ_max` are treated as zero; `rcond =
-/// None` means `max(m, n) · ε`.  `b` has length `m`, `x` length `n`.
+/// None` means `max(m, n) · ε`.  (`rcond = Some(0)` inverts every nonzero
+/// singular value, including rounding noise, and can overflow.)  `b` has length `m`, `x` length `n`.
 /// Returns the number of singular values used (the effective rank).
 /// Errors: [`LinalgError::DimensionMismatch`],
 /// [`LinalgError::InvalidTolerance`] (negative or non-finite `rcond`).

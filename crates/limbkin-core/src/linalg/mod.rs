@@ -27,6 +27,14 @@
 pub mod inverse;
 pub mod svd;
 
+pub use inverse::{
+    adaptive_damping, dls_adaptive_solve, dls_matrix, dls_solve, inverse_solve, lu_pivot_tolerance,
+    nullspace_project, pinv_matrix, pinv_solve, weighted_pinv_solve,
+};
+pub use svd::{
+    default_rank_tolerance, rank, svd, svd_in_place, SvdInfo, SvdRef, MAX_ROWS, MAX_SWEEPS,
+};
+
 /// Errors returned by the routines of this crate.
 ///
 /// No routine panics on input that passes its documented checks; every
