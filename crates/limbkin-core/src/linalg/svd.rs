@@ -388,7 +388,7 @@ fn jacobi<T: RealField + Copy>(
 /// let a = [0.0, 2.0, 0.0, 1.0]; // column-major [[-s1-s12, -s12], [c1+c12, c12]]
 /// let (mut w, mut v) = ([0.0; 4], [0.0; 4]);
 /// let (mut u, mut s) = (Matrix6::zeros(), Vector6::zeros());
-/// linalg::svd(
+/// limbkin_core::linalg::svd(
 ///     DMatrixView::from_slice(&a, 2, 2),
 ///     DMatrixViewMut::from_slice(&mut w, 2, 2),
 ///     &mut u,
@@ -397,7 +397,7 @@ fn jacobi<T: RealField + Copy>(
 /// )
 /// .unwrap();
 /// assert!((s[0] - 5f64.sqrt()).abs() < 1e-15 && s[1] < 1e-15);
-/// assert_eq!(linalg::rank(&s, 2, 2, None).0, 1);
+/// assert_eq!(limbkin_core::linalg::rank(&s, 2, 2, None).0, 1);
 /// // the lost task direction is radial, ±(c1, s1) = ±(1, 0)
 /// assert!((u[(0, 1)].abs() - 1.0).abs() < 1e-15);
 /// ```
