@@ -38,6 +38,13 @@ _Seed = int | Sequence[int] | np.random.SeedSequence | np.random.BitGenerator | 
 _Wrenches = dict[str, npt.ArrayLike]
 _TorqueCallback = Callable[[float, _Float64Array, _Float64Array], npt.ArrayLike]
 
+# Every batched method of Robot, in declaration order (crates/limbkin-py/src/methods.rs;
+# not in __all__, read by the tests): dicts with "name" (str), "inputs" (the per-state
+# inputs, q first, each (dof,) or (B, dof)), "f_ext" (bool: takes f_ext=None,
+# f_ext_reference="local"), "options" (keyword option -> default, None or a str), "shape"
+# (the per-state output: an int, "dof" or "dof+k" per axis; (): a float) and "out" (bool).
+BATCHED_METHODS: tuple[dict[str, Any], ...]
+
 class _Trajectory(TypedDict):
     """The result of ``Robot.simulate`` (S = steps + 1 samples)."""
 

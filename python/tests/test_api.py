@@ -1,6 +1,8 @@
 """The documented Python API of ``limbkin.Robot`` and ``limbkin.ChainBuilder``.
 
-Properties, shapes and ``out=`` arrays of every kinematics (and dynamics) method,
+Properties; shapes, ``out=`` arrays, input checks (wrong shape, NaN/inf) of every batched
+method, read from the declarations (``limbkin._limbkin.BATCHED_METHODS``, one per method in
+crates/limbkin-py/src/methods.rs), so that a new method is tested without editing this file;
 batched calls equal to single calls bit for bit (serial and parallel paths),
 configurations, pickling and multiprocessing, thread safety, the lecture's arms from
 ChainBuilder and DH tables, and the doubtful-inertia warning / strict mode. Values are
@@ -11,13 +13,16 @@ from __future__ import annotations
 
 import concurrent.futures
 import copy
+import inspect
+import itertools
 import math
 import multiprocessing
 import pathlib
 import pickle
+import re
 import warnings
 import xml.etree.ElementTree as ET
-from typing import Any, Callable
+from typing import Any, Callable, Mapping
 
 import limbkin
 import numpy as np
@@ -31,8 +36,21 @@ from robots_catalog import BY_ID
 Array = npt.NDArray[np.float64]
 
 PANDA = BY_ID["panda"]
-METHODS = ("fk", "fk_all", "jacobian", "jacobian_dot", "analytic_jacobian")
 PARALLEL_THRESHOLD = 256  # batch.rs: rows from which rayon splits the work
+
+# every batched method: name -> its declaration {"name", "inputs" (q first, each (dof,) or
+# (B, dof)), "f_ext", "options" (name -> default), "shape" (per state: int, "dof" or
+# "dof+k"; () a number), "out"}
+BATCHED: dict[str, dict[str, Any]] = {m["name"]: dict(m) for m in limbkin._limbkin.BATCHED_METHODS}
+METHODS = tuple(BATCHED)
+WITH_OUT = tuple(name for name, m in BATCHED.items() if m["out"])
+# values every keyword option of a declaration is tested with
+OPTION_VALUES: dict[str, tuple[Any, ...]] = {
+    "frame": ("panda_link4", "panda_leftfinger", None),
+    "reference": ("local", "world", "local_world_aligned"),
+    "method": ("aba", "cholesky"),
+}
+State = Mapping[str, Any]  # per-state input name -> value (one state or a batch)
 
 
 # ---------------------------------------------------------------------------- helpers
@@ -44,16 +62,29 @@ def panda() -> Robot:
 
 
 def item_shape(robot: Robot, method: str) -> tuple[int, ...]:
-    """Per-configuration output shape of ``method``."""
-    n = robot.dof
-    return {"fk": (4, 4), "fk_all": (n + 1, 4, 4)}.get(method, (6, n))
+    """Per-state output shape of ``method``, from its declaration."""
+    return tuple(d if isinstance(d, int) else robot.dof + int(d.removeprefix("dof") or 0)
+                 for d in BATCHED[method]["shape"])
 
 
-def compute(robot: Robot, method: str, q: Any, qd: Any = None, **kwargs: Any) -> Array:
-    """``robot.<method>(q[, qd], **kwargs)``: ``qd`` only goes to ``jacobian_dot``."""
-    f = getattr(robot, method)
-    result: Array = f(q, qd, **kwargs) if method == "jacobian_dot" else f(q, **kwargs)
-    return result
+def compute(robot: Robot, method: str, state: State, /, **kwargs: Any) -> Any:
+    """``robot.<method>(q, qd, …, **kwargs)`` with the inputs its declaration names (the
+    keywords may include an option named ``method``)."""
+    return getattr(robot, method)(*(state[name] for name in BATCHED[method]["inputs"]), **kwargs)
+
+
+def states(robot: Robot, n: int, seed: int) -> dict[str, Array]:
+    """``n`` states: configurations ``q`` within the limits, every other input of the
+    declarations (qd, qdd, tau …) uniform in [-2, 2]."""
+    q = robot.random_configuration(n, seed=seed)
+    rng = np.random.default_rng(seed + 1)
+    names = sorted({name for m in BATCHED.values() for name in m["inputs"][1:]})
+    return {"q": q, **{name: rng.uniform(-2.0, 2.0, q.shape) for name in names}}
+
+
+def pick(state: State, index: Any) -> dict[str, Any]:
+    """The rows ``index`` (an int or a slice) of every input of ``state``."""
+    return {name: value[index] for name, value in state.items()}
 
 
 def samples(robot: Robot, n: int, seed: int) -> tuple[Array, Array]:
@@ -63,12 +94,16 @@ def samples(robot: Robot, n: int, seed: int) -> tuple[Array, Array]:
     return q, qd
 
 
-def single_calls(robot: Robot, method: str, q: Array, qd: Array) -> Array:
-    return np.stack([compute(robot, method, q[i], qd[i]) for i in range(len(q))])
+def single_calls(robot: Robot, method: str, state: State, /, **kwargs: Any) -> Array:
+    n = len(state["q"])
+    return np.stack([compute(robot, method, pick(state, i), **kwargs) for i in range(n)])
 
 
 def checked(x: object, shape: tuple[int, ...]) -> Array:
-    """``x`` must be a C-contiguous float64 numpy array of exactly ``shape``."""
+    """``x`` must be a C-contiguous float64 numpy array of exactly ``shape`` (a Python float
+    for shape ())."""
+    if shape == () and type(x) is float:
+        return np.asarray(x)
     assert isinstance(x, np.ndarray), type(x)
     assert x.dtype == np.float64, x.dtype
     assert x.shape == shape, f"shape {x.shape}, expected {shape}"
@@ -244,33 +279,88 @@ def test_repr_tells_dof_joints_base_and_tip(panda: Robot) -> None:
 # ---------------------------------------------------------------- shapes and batching
 
 
+def test_the_declarations_match_the_signatures() -> None:
+    assert {"fk", "jacobian", "rnea", "aba", "mass_matrix", "kinetic_energy"} <= set(METHODS)
+    for name, m in BATCHED.items():
+        params = list(inspect.signature(getattr(Robot, name)).parameters.values())[1:]
+        expected = {**{x: inspect.Parameter.empty for x in m["inputs"]},
+                    **({"f_ext": None, "f_ext_reference": "local"} if m["f_ext"] else {}),
+                    **m["options"], **({"out": None} if m["out"] else {})}
+        assert {p.name: p.default for p in params} == expected, name
+        assert list(expected) == [p.name for p in params], name
+    # no method with out= outside the declarations
+    with_out = {name for name in dir(Robot) if not name.startswith("_") and callable(getattr(Robot, name))
+                and "out" in inspect.signature(getattr(Robot, name)).parameters}
+    assert with_out == set(WITH_OUT)
+
+
 @pytest.mark.parametrize("method", METHODS)
 def test_shapes_single_and_batched(panda: Robot, method: str) -> None:
-    q, qd = samples(panda, 5, seed=1)
+    s = states(panda, 5, seed=1)
     item = item_shape(panda, method)
-    checked(compute(panda, method, q[0], qd[0]), item)
-    checked(compute(panda, method, q, qd), (5, *item))
-    checked(compute(panda, method, q[:1], qd[:1]), (1, *item))
-    checked(compute(panda, method, q[:0], qd[:0]), (0, *item))
+    checked(compute(panda, method, pick(s, 0)), item)
+    checked(compute(panda, method, s), (5, *item))
+    checked(compute(panda, method, pick(s, slice(0, 1))), (1, *item))
+    checked(compute(panda, method, pick(s, slice(0, 0))), (0, *item))
 
 
 @pytest.mark.parametrize("rows", [2, 7, PARALLEL_THRESHOLD - 1, PARALLEL_THRESHOLD, 1000, 1001])
 @pytest.mark.parametrize("method", METHODS)
 def test_batched_equals_single_calls_bit_for_bit(panda: Robot, method: str, rows: int) -> None:
-    q, qd = samples(panda, rows, seed=rows)
-    batched = compute(panda, method, q, qd)
-    assert np.array_equal(batched, single_calls(panda, method, q, qd))
+    s = states(panda, rows, seed=rows)
+    batched = compute(panda, method, s)
+    assert np.array_equal(batched, single_calls(panda, method, s))
+    assert np.abs(batched).max() > 1e-3  # not trivially zero on the panda
 
 
-@pytest.mark.parametrize("reference", ["local", "world", "local_world_aligned"])
-@pytest.mark.parametrize("method", ["jacobian", "jacobian_dot"])
-def test_batched_equals_single_for_every_reference_and_frame(panda: Robot, method: str, reference: str) -> None:
-    q, qd = samples(panda, 600, seed=11)
-    for frame in ("panda_link4", "panda_leftfinger", None):
-        batched = compute(panda, method, q, qd, frame=frame, reference=reference)
-        single = np.stack([compute(panda, method, q[i], qd[i], frame=frame, reference=reference)
-                           for i in range(len(q))])
-        assert np.array_equal(batched, single), (frame, reference)
+@pytest.mark.parametrize("method", [name for name, m in BATCHED.items() if m["options"]])
+def test_batched_equals_single_for_every_option(panda: Robot, method: str) -> None:
+    s = states(panda, 600, seed=11)
+    names = list(BATCHED[method]["options"])
+    for values in itertools.product(*(OPTION_VALUES[name] for name in names)):
+        options = dict(zip(names, values))
+        batched = compute(panda, method, s, **options)
+        assert np.array_equal(batched, single_calls(panda, method, s, **options)), options
+        assert np.array_equal(compute(panda, method, pick(s, slice(0, 1)), **options), batched[:1]), options
+
+
+@pytest.mark.parametrize("method", [name for name, m in BATCHED.items() if m["f_ext"]])
+def test_batched_wrenches_equal_single_calls(panda: Robot, method: str) -> None:
+    s = states(panda, 300, seed=13)
+    w = np.random.default_rng(14).uniform(-3.0, 3.0, (300, 6))
+    without = compute(panda, method, s)
+    for reference in OPTION_VALUES["reference"]:
+        batched = compute(panda, method, s, f_ext={"panda_link5": w, "panda_hand": w[0]}, f_ext_reference=reference)
+        single = np.stack([compute(panda, method, pick(s, i), f_ext={"panda_link5": w[i], "panda_hand": w[0]},
+                                   f_ext_reference=reference) for i in range(300)])
+        assert np.array_equal(batched, single), reference
+        assert np.abs(batched - without).max() > 1e-3, reference  # the wrenches count
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_every_input_is_checked_and_named(panda: Robot, method: str) -> None:
+    batch = states(panda, 4, seed=7)
+    one = pick(batch, 0)
+
+    def raises(exc: type[Exception], message: str, state: State, name: str, value: Any) -> None:
+        """``method`` on ``state`` with input ``name`` replaced by ``value`` raises exactly that."""
+        with pytest.raises(exc, match="^" + re.escape(message) + "$"):
+            compute(panda, method, {**state, name: value})
+
+    for k, name in enumerate(BATCHED[method]["inputs"]):
+        for shape in [(6,), (0,), (), (4, 6), (2, 4, 7)]:
+            raises(ValueError, f"{name}: expected shape (7,) or (B, 7), got {shape}", one, name, np.zeros(shape))
+        nan = one[name].copy()
+        nan[2] = np.nan
+        raises(ValueError, f"{name}: NaN or inf at {name}[2]", one, name, nan)
+        inf = batch[name].copy()
+        inf[1, 3] = -np.inf
+        raises(ValueError, f"{name}: NaN or inf at {name}[1, 3]", batch, name, inf)
+        raises(TypeError, f"{name}: complex values are not supported", one, name, one[name].astype(complex))
+        raises(TypeError, f"{name}: expected real numbers, got an array of dtype <U1", one, name, ["0"] * 7)
+        if k > 0:  # the other inputs must have q's shape
+            raises(ValueError, f"{name}: expected shape (4, 7) like q, got (3, 7)", batch, name, batch[name][:3])
+            raises(ValueError, f"{name}: expected shape (7,) like q, got (1, 7)", one, name, batch[name][:1])
 
 
 def test_fk_of_100000_panda_configurations(panda: Robot) -> None:
@@ -301,28 +391,27 @@ def test_fk_of_100000_panda_configurations(panda: Robot) -> None:
 # ---------------------------------------------------------------------------- out=
 
 
-@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("method", WITH_OUT)
 def test_out_is_written_in_place_and_returned(panda: Robot, method: str) -> None:
-    q, qd = samples(panda, 300, seed=5)
+    s = states(panda, 300, seed=5)
     item = item_shape(panda, method)
-    for qq, qqd, shape in [(q[0], qd[0], item), (q[:3], qd[:3], (3, *item)), (q, qd, (300, *item))]:
+    for index, shape in [(0, item), (slice(0, 3), (3, *item)), (slice(None), (300, *item))]:
         out = np.full(shape, np.nan)
-        result = compute(panda, method, qq, qqd, out=out)
+        result = compute(panda, method, pick(s, index), out=out)
         assert result is out
-        assert np.array_equal(out, compute(panda, method, qq, qqd))
+        assert np.array_equal(out, compute(panda, method, pick(s, index)))
 
 
-@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("method", WITH_OUT)
 def test_bad_out_raises_and_is_left_untouched(panda: Robot, method: str) -> None:
-    q, qd = samples(panda, 3, seed=6)
+    s = states(panda, 3, seed=6)
     item = item_shape(panda, method)
     shape = (3, *item)
     fortran = np.full(shape, 7.0, order="F")
     read_only = np.full(shape, 7.0)
     read_only.flags.writeable = False
     cases: list[tuple[Any, type[Exception], str]] = [
-        (np.full(item, 7.0), ValueError,
-         rf"out: expected shape \({', '.join(map(str, shape))}\), got \({', '.join(map(str, item))}\)"),
+        (np.full(item, 7.0), ValueError, rf"out: expected shape {re.escape(str(shape))}, got {re.escape(str(item))}"),
         (np.full((4, *item), 7.0), ValueError, r"out: expected shape \(3, .*got \(4, "),
         (np.full(shape, 7.0, dtype=np.float32), TypeError, "out: expected a float64 numpy array"),
         (np.full(shape, 7, dtype=np.int64), TypeError, "out: expected a float64 numpy array"),
@@ -333,7 +422,7 @@ def test_bad_out_raises_and_is_left_untouched(panda: Robot, method: str) -> None
     ]
     for out, exc, match in cases:
         with pytest.raises(exc, match=match):
-            compute(panda, method, q, qd, out=out)
+            compute(panda, method, s, out=out)
         if isinstance(out, np.ndarray):
             assert (out == 7.0).all()
 
@@ -425,9 +514,9 @@ def assert_same_robot(a: Robot, b: Robot) -> None:
         assert getattr(a, name) == getattr(b, name), name
     for name in ("lower_limits", "upper_limits", "velocity_limits", "effort_limits", "gravity", "tool"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
-    q, qd = samples(a, 300, seed=12)
+    s = states(a, 300, seed=12)
     for method in METHODS:
-        assert np.array_equal(compute(a, method, q, qd), compute(b, method, q, qd)), method
+        assert np.array_equal(compute(a, method, s), compute(b, method, s)), method
 
 
 @pytest.mark.parametrize("protocol", range(pickle.HIGHEST_PROTOCOL + 1))
@@ -491,61 +580,28 @@ def test_multiprocessing_pool_gives_the_same_numbers(panda: Robot, method: str) 
 
 
 def test_one_robot_from_8_threads_gives_the_serial_answers(panda: Robot) -> None:
-    q, qd = samples(panda, 2000, seed=31)
-    serial = {m: compute(panda, m, q, qd) for m in METHODS}
+    s = states(panda, 2000, seed=31)
+    serial = {m: compute(panda, m, s) for m in METHODS}
 
     def task(k: int) -> tuple[str, slice, Array]:
         method = METHODS[k % len(METHODS)]
         kind = k % 3
         if kind == 0:  # a big batch: GIL released, rayon
-            rows = slice(0, 2000) if k % 2 else slice(100, 1500)
-            return method, rows, compute(panda, method, q[rows], qd[rows])
+            index = slice(0, 2000) if k % 2 else slice(100, 1500)
+            return method, index, compute(panda, method, pick(s, index))
         if kind == 1:  # a small batch: GIL released, one thread
-            rows = slice(k, k + 100)
-            return method, rows, compute(panda, method, q[rows], qd[rows])
-        rows = slice(k, k + 30)  # single calls: pooled workspaces
-        return method, rows, np.stack([compute(panda, method, q[i], qd[i]) for i in range(k, k + 30)])
+            index = slice(k, k + 100)
+            return method, index, compute(panda, method, pick(s, index))
+        index = slice(k, k + 30)  # single calls: pooled workspaces
+        return method, index, np.stack([compute(panda, method, pick(s, i)) for i in range(k, k + 30)])
 
     with concurrent.futures.ThreadPoolExecutor(max_workers=8) as ex:
         results = list(ex.map(task, range(96)))
-    for method, rows, got in results:
-        assert np.array_equal(got, serial[method][rows]), (method, rows)
+    for method, index, got in results:
+        assert np.array_equal(got, serial[method][index]), (method, index)
 
 
 # ------------------------------------------------------------------------- dynamics
-
-# method: (state vectors after q it takes: qd, then qdd or tau; per-row output shape)
-DYNAMICS: dict[str, tuple[int, str]] = {
-    "rnea": (2, "n"), "gravity_torques": (0, "n"), "nonlinear_effects": (1, "n"), "static_torques": (0, "n"),
-    "mass_matrix": (0, "nn"), "minv": (0, "nn"), "coriolis_matrix": (1, "nn"), "lagrange_torques": (2, "n"),
-    "aba": (2, "n"), "forward_dynamics": (2, "n"), "joint_reaction_wrenches": (2, "n6"),
-    "passive_torques": (1, "n"),
-}
-
-
-def dynamics(robot: Robot, method: str, states: tuple[Any, Any, Any], **kwargs: Any) -> Array:
-    extra, _ = DYNAMICS[method]
-    result: Array = getattr(robot, method)(*states[: 1 + extra], **kwargs)
-    return result
-
-
-@pytest.mark.parametrize("method", DYNAMICS)
-def test_dynamics_shapes_batching_and_out(panda: Robot, method: str) -> None:
-    q, qd = samples(panda, 300, seed=41)  # >= 256 rows: the parallel path
-    x = np.random.default_rng(42).uniform(-5.0, 5.0, q.shape)
-    item = {"n": (7,), "nn": (7, 7), "n6": (7, 6)}[DYNAMICS[method][1]]
-    single = np.stack([checked(dynamics(panda, method, (q[i], qd[i], x[i])), item) for i in range(300)])
-    batched = checked(dynamics(panda, method, (q, qd, x)), (300, *item))
-    assert np.array_equal(batched, single)
-    assert np.abs(batched).max() > 1e-3  # not trivially zero on the panda
-    for rows in (slice(0, 1), slice(0, 300)):
-        out = np.full((rows.stop, *item), np.nan)
-        assert dynamics(panda, method, (q[rows], qd[rows], x[rows]), out=out) is out
-        assert np.array_equal(out, batched[rows])
-    out = np.full(item, np.nan)
-    assert dynamics(panda, method, (q[7], qd[7], x[7]), out=out) is out
-    assert np.array_equal(out, single[7])
-
 
 def test_energies_are_floats_for_one_state_and_arrays_for_a_batch(panda: Robot) -> None:
     q, qd = samples(panda, 300, seed=43)

@@ -3,8 +3,10 @@
 
 mod batch;
 mod convert;
+mod declare;
 mod dynamics;
 mod errors;
+mod methods;
 mod robot;
 mod rotations;
 mod simulate;
@@ -17,6 +19,11 @@ use pyo3::prelude::*;
 fn _limbkin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<robot::Robot>()?;
+    // not in __all__: the declarations of the batched methods, for the tests
+    m.setattr(
+        "BATCHED_METHODS",
+        declare::table(m.py(), methods::BATCHED_METHODS)?,
+    )?;
     m.add_function(wrap_pyfunction!(rotations::rotation_to_rpy, m)?)?;
     m.add_function(wrap_pyfunction!(rotations::rotation_to_quaternion, m)?)?;
     m.add_function(wrap_pyfunction!(rotations::rpy_to_rotation, m)?)?;

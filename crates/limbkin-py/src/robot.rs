@@ -1,17 +1,14 @@
 //! `limbkin.Robot`: a model, a pool of workspaces, and thin numpy wrappers over the core.
+//! Its batched methods (fk, jacobian, rnea, …) are declared in `methods.rs`.
 
-use crate::batch::{run, WorkspacePool};
-use crate::convert::{batched_shape, output, vectors, vectors_like, writable};
+use crate::batch::WorkspacePool;
+use crate::convert::{batched_shape, output, vectors, writable};
 use crate::errors::{IntoPy, ModelWarning};
 use crate::spec;
 use limbkin_core::algo::external::ExternalWrench;
-use limbkin_core::algo::jacobian::{
-    analytic_jacobian, frame_jacobian, frame_jacobian_time_variation,
-};
-use limbkin_core::algo::kinematics::{forward_kinematics, frame_placement};
 use limbkin_core::parse::urdf::UrdfOptions;
-use limbkin_core::{DhConvention, FrameId, JointKind, Model, Reference, Workspace, SE3};
-use nalgebra::{Matrix6xX, Vector3};
+use limbkin_core::{DhConvention, FrameId, JointKind, Model, Reference};
+use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods};
 use pyo3::exceptions::{PyKeyError, PyValueError};
 use pyo3::prelude::*;
@@ -41,25 +38,6 @@ pub(crate) fn reference(s: &str) -> PyResult<Reference> {
     }
 }
 
-fn write_pose(m: &SE3<f64>, out: &mut [f64]) {
-    for r in 0..3 {
-        for c in 0..3 {
-            out[4 * r + c] = m.rotation[(r, c)];
-        }
-        out[4 * r + 3] = m.translation[r];
-    }
-    out[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
-}
-
-pub(crate) fn write_matrix(j: &Matrix6xX<f64>, out: &mut [f64]) {
-    let n = j.ncols();
-    for c in 0..n {
-        for r in 0..6 {
-            out[r * n + c] = j[(r, c)];
-        }
-    }
-}
-
 impl Robot {
     /// A robot; each diagnostic becomes a `ModelWarning` pointing `stacklevel` frames up
     /// (1: the Python caller of a constructor implemented here).
@@ -83,64 +61,6 @@ impl Robot {
                 .frame_id(name)
                 .map_err(|e| PyKeyError::new_err(e.to_string())),
         }
-    }
-
-    /// Runs `f` on each row of `q` (and of the `extras`, which must have `q`'s shape) into an
-    /// output of per-row shape `item`; `f_ext` rows go with the state rows.
-    pub(crate) fn per_row<'py, F>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        extras: &[(&Bound<'py, PyAny>, &'static str)],
-        f_ext: Option<&Wrenches>,
-        item: &[usize],
-        out: Option<&Bound<'py, PyAny>>,
-        f: F,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>>
-    where
-        F: Fn(&Model<f64>, &mut Workspace<f64>, &Row<'_>, &mut [f64]) -> limbkin_core::Result<()>
-            + Sync,
-    {
-        let dof = self.model.dof();
-        let q = vectors(q, "q", dof)?;
-        let extras: Vec<_> = extras
-            .iter()
-            .map(|(v, name)| vectors_like(v, name, dof, &q, "q"))
-            .collect::<PyResult<_>>()?;
-        let wrenches = match f_ext {
-            Some(w) => w.rows(q.batch)?,
-            None => Vec::new(),
-        };
-        let per_row_wrenches = f_ext.map_or(0, |w| w.len());
-        let result = output(py, out, &batched_shape(q.batch, item))?;
-        {
-            let mut w = writable(&result)?;
-            let data = w.as_slice_mut()?;
-            let stride: usize = item.iter().product();
-            let qs = q.data();
-            let xs: Vec<&[f64]> = extras.iter().map(|e| e.data()).collect();
-            let pick =
-                |k: usize, i: usize| xs.get(k).map_or(&[][..], |x| &x[i * dof..(i + 1) * dof]);
-            run(
-                py,
-                &self.model,
-                &self.pool,
-                q.rows(),
-                data,
-                stride,
-                |model, ws, i, out_row| {
-                    let row = Row {
-                        q: &qs[i * dof..(i + 1) * dof],
-                        a: pick(0, i),
-                        b: pick(1, i),
-                        f_ext: &wrenches[i * per_row_wrenches..(i + 1) * per_row_wrenches],
-                    };
-                    f(model, ws, &row, out_row)
-                },
-            )
-            .py()?;
-        }
-        Ok(result)
     }
 
     /// Parses `f_ext` (a dict frame name → wrench `[fx fy fz nx ny nz]`, shape (6,) or (B, 6)).
@@ -174,14 +94,6 @@ impl Robot {
     }
 }
 
-/// One state row handed to an algorithm: `q` and up to two more vectors (`qd`, `qdd`/`tau`).
-pub(crate) struct Row<'a> {
-    pub q: &'a [f64],
-    pub a: &'a [f64],
-    pub b: &'a [f64],
-    pub f_ext: &'a [ExternalWrench<f64>],
-}
-
 /// External wrenches given per frame, single or batched.
 pub(crate) struct Wrenches {
     items: Vec<(FrameId, Vec<f64>, Option<usize>)>,
@@ -189,12 +101,12 @@ pub(crate) struct Wrenches {
 }
 
 impl Wrenches {
-    fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.items.len()
     }
 
     /// All rows' wrenches, row-major (built once, so no row allocates).
-    fn rows(&self, batch: Option<usize>) -> PyResult<Vec<ExternalWrench<f64>>> {
+    pub(crate) fn rows(&self, batch: Option<usize>) -> PyResult<Vec<ExternalWrench<f64>>> {
         let rows = batch.unwrap_or(1);
         let mut out = Vec::with_capacity(rows * self.items.len());
         for i in 0..rows {
@@ -453,7 +365,7 @@ impl Robot {
     #[getter]
     fn tool<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let mut out = [0.0; 16];
-        write_pose(self.model.tool(), &mut out);
+        crate::declare::write_pose(self.model.tool(), &mut out);
         PyArray1::from_slice(py, &out).reshape([4, 4])
     }
 
@@ -470,131 +382,6 @@ impl Robot {
             .iter()
             .map(|d| d.to_string())
             .collect()
-    }
-
-    /// fk(q, frame=None, out=None) -> (4, 4) or (B, 4, 4)
-    ///
-    /// Pose of `frame` (default: the tool frame) in the base frame. `q`: (dof,) or (B, dof).
-    #[pyo3(signature = (q, frame=None, out=None))]
-    fn fk<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        frame: Option<&str>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let f = self.frame(frame)?;
-        self.per_row(py, q, &[], None, &[4, 4], out, |model, ws, r, row| {
-            write_pose(&frame_placement(model, ws, r.q, f)?, row);
-            Ok(())
-        })
-    }
-
-    /// fk_all(q, out=None) -> (dof+1, 4, 4) or (B, dof+1, 4, 4)
-    ///
-    /// Poses of the base (index 0) and of every joint frame 1..dof in the base frame.
-    #[pyo3(signature = (q, out=None))]
-    fn fk_all<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let n = self.model.dof() + 1;
-        self.per_row(py, q, &[], None, &[n, 4, 4], out, |model, ws, r, row| {
-            forward_kinematics(model, ws, r.q)?;
-            for (i, m) in ws.kin.o_m_i.iter().enumerate() {
-                write_pose(m, &mut row[16 * i..16 * (i + 1)]);
-            }
-            Ok(())
-        })
-    }
-
-    /// jacobian(q, frame=None, reference="local_world_aligned", out=None) -> (6, dof) or (B, 6, dof)
-    ///
-    /// Rows `[vx, vy, vz, wx, wy, wz]`. "local_world_aligned": velocity of the frame origin
-    /// and angular velocity in base axes (the lecture's J); "local": the same in the frame's
-    /// axes; "world": spatial twist at the base origin (Pinocchio's WORLD).
-    #[pyo3(signature = (q, frame=None, reference="local_world_aligned", out=None))]
-    fn jacobian<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        frame: Option<&str>,
-        reference: &str,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let (f, r) = (self.frame(frame)?, self::reference(reference)?);
-        self.per_row(
-            py,
-            q,
-            &[],
-            None,
-            &[6, self.model.dof()],
-            out,
-            |model, ws, x, row| {
-                write_matrix(frame_jacobian(model, ws, x.q, f, r)?, row);
-                Ok(())
-            },
-        )
-    }
-
-    /// jacobian_dot(q, qd, frame=None, reference="local_world_aligned", out=None) -> (6, dof) or (B, 6, dof)
-    ///
-    /// Time derivative dJ/dt of `jacobian` along the velocity `qd` (same shape as `q`).
-    #[pyo3(signature = (q, qd, frame=None, reference="local_world_aligned", out=None))]
-    fn jacobian_dot<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        qd: &Bound<'py, PyAny>,
-        frame: Option<&str>,
-        reference: &str,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let (f, r) = (self.frame(frame)?, self::reference(reference)?);
-        self.per_row(
-            py,
-            q,
-            &[(qd, "qd")],
-            None,
-            &[6, self.model.dof()],
-            out,
-            |model, ws, x, row| {
-                write_matrix(
-                    frame_jacobian_time_variation(model, ws, x.q, x.a, f, r)?,
-                    row,
-                );
-                Ok(())
-            },
-        )
-    }
-
-    /// analytic_jacobian(q, frame=None, out=None) -> (6, dof) or (B, 6, dof)
-    ///
-    /// Rows: position rates (base axes) and roll-pitch-yaw rates, R = Rz(yaw)·Ry(pitch)·Rx(roll).
-    /// Raises `SingularError` where cos(pitch) = 0.
-    #[pyo3(signature = (q, frame=None, out=None))]
-    fn analytic_jacobian<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        frame: Option<&str>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let f = self.frame(frame)?;
-        self.per_row(
-            py,
-            q,
-            &[],
-            None,
-            &[6, self.model.dof()],
-            out,
-            |model, ws, x, row| {
-                write_matrix(analytic_jacobian(model, ws, x.q, f)?, row);
-                Ok(())
-            },
-        )
     }
 
     /// neutral_configuration() -> (dof,): zeros, moved inside the limits where 0 is outside
