@@ -84,6 +84,11 @@ pub use storage::Heap;
 pub use storage::{DefaultStorage, Fixed, Storage};
 pub use workspace::Workspace;
 
+/// The README's Rust examples, run as doctests.
+#[cfg(all(doctest, feature = "urdf"))]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
+
 /// The scalar types the algorithms run on: `f64` (default) or `f32`.
 /// (`Default` is zero; it fills unused slots of fixed-capacity storage.)
 pub trait Real: nalgebra::RealField + Copy + Default {}
