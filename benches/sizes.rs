@@ -11,7 +11,10 @@ fn row<S: Storage>(label: &str, m: &Model<f64, S>) {
         "| {label} | {} | {} | {} | {} B | {} B |",
         m.dof(),
         m.frames().len(),
-        core::any::type_name::<S>().rsplit("::").next().unwrap_or(""),
+        core::any::type_name::<S>()
+            .rsplit("::")
+            .next()
+            .unwrap_or(""),
         workspace_bytes(m),
         workspace_bytes(&m32)
     );
@@ -24,5 +27,8 @@ fn main() {
     row("UR5 (URDF)", &u);
     row("UR5 (URDF)", &u.to_storage::<Fixed<6, 16>>().expect("fits"));
     row("Panda (URDF)", &p);
-    row("Panda (URDF)", &p.to_storage::<Fixed<7, 16>>().expect("fits"));
+    row(
+        "Panda (URDF)",
+        &p.to_storage::<Fixed<7, 16>>().expect("fits"),
+    );
 }
