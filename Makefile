@@ -10,7 +10,7 @@ MATURIN     := $(VENV)/bin/maturin
 export VIRTUAL_ENV := $(abspath $(VENV))
 NO_STD_TARGET := thumbv7em-none-eabihf
 
-.PHONY: demo test develop rust-test no-std mcu python-test bench compare clean
+.PHONY: demo test develop rust-test no-std mcu python-test bench bench-cpp compare clean
 
 $(VENV)/.created:
 	$(PYTHON) -m venv $(VENV)
@@ -67,6 +67,15 @@ test: $(VENV)/.test-deps rust-test no-std mcu python-test
 
 bench:
 	cargo bench -p limbkin-benches
+
+# Eigen and the URDF headers Pinocchio was built with (the pin wheel ships neither)
+$(VENV)/.cpp-deps: $(VENV)/.test-deps
+	$(PIP) install -q "cmeel-eigen>=3.4,<4" "cmeel-urdfdom-headers>=3,<4"
+	touch $@
+
+# limbkin (Rust) vs Pinocchio (C++): same URDFs and states, alternating rounds, one ratio table
+bench-cpp: $(VENV)/.cpp-deps
+	$(PY) benches/cpp/compare.py
 
 compare: $(VENV)/.test-deps develop
 	$(PY) benches/compare.py

@@ -1,0 +1,198 @@
+//! limbkin's side of the Rust-vs-C++ comparison (`benches/cpp/compare.py`, `make bench-cpp`):
+//!
+//! ```text
+//! cargo run --release -p limbkin-benches --bin timings -- URDF TIP [BASE] [--states N] [--check K]
+//! ```
+//!
+//! The protocol of `benches/cpp/timings.cpp`: the chain BASE (default: the URDF root) → TIP,
+//! N (default 100,000) states q, q̇, q̈ with every entry in [−1, 1] generated ahead from
+//! SplitMix64(seed 42), drawn state by state in the order q, q̇, q̈ — bit for bit the states
+//! the C++ program times — then each algorithm once over all states, printing one line
+//! `NAME MICROSECONDS` (mean per call). `--check K` prints every algorithm's output on the
+//! first K states at full precision instead (`check K NAME x0 x1 …`, matrices column-major).
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use limbkin_core::algo::{aba, coriolis, crba, jacobian, kinematics, rnea};
+use limbkin_core::parse::urdf::UrdfOptions;
+use limbkin_core::{Model, Reference, Workspace};
+
+/// SplitMix64 → uniform in [−1, 1): bit-identical to `timings.cpp`.
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+}
+
+/// State `k` of a list of `n`-vectors stored one after the other.
+fn st(x: &[f64], n: usize, k: usize) -> &[f64] {
+    &x[k * n..(k + 1) * n]
+}
+
+fn die(msg: &str) -> ! {
+    eprintln!("timings: {msg}");
+    std::process::exit(2)
+}
+
+fn print_check<'a>(k: usize, name: &str, values: impl IntoIterator<Item = &'a f64>) {
+    let mut line = format!("check {k} {name}");
+    for v in values {
+        // `{:?}` prints the shortest representation that reads back to the same f64
+        line.push_str(&format!(" {v:?}"));
+    }
+    println!("{line}");
+}
+
+/// Runs `run` over every state once (after a warm-up) and prints its mean time per call.
+fn bench(name: &str, n_states: usize, mut run: impl FnMut(usize)) {
+    for k in 0..n_states.min(1000) {
+        run(k);
+    }
+    let t0 = Instant::now();
+    for k in 0..n_states {
+        run(k);
+    }
+    let us = t0.elapsed().as_secs_f64() * 1e6 / n_states as f64;
+    println!("{name} {us:.4}");
+}
+
+fn main() {
+    let mut pos: Vec<String> = Vec::new();
+    let (mut n_states, mut n_check) = (100_000usize, 0usize);
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--states" | "--check" => {
+                let v: usize = args
+                    .next()
+                    .and_then(|s| s.parse().ok())
+                    .unwrap_or_else(|| die(&format!("{a} needs a number")));
+                if a == "--states" {
+                    n_states = v;
+                } else {
+                    n_check = v;
+                }
+            }
+            s if s.starts_with("--") => die(&format!("unknown option {s}")),
+            _ => pos.push(a),
+        }
+    }
+    if !(2..=3).contains(&pos.len()) {
+        eprintln!("usage: timings URDF TIP [BASE] [--states N] [--check K]");
+        std::process::exit(2);
+    }
+    if n_states == 0 {
+        die("--states must be positive");
+    }
+    let opts = UrdfOptions {
+        base: pos.get(2).cloned(),
+        tip: Some(pos[1].clone()),
+        ..Default::default()
+    };
+    let model =
+        Model::from_urdf_file(&pos[0], &opts).unwrap_or_else(|e| die(&format!("{}: {e}", pos[0])));
+    let n = model.dof();
+    let tip = model.tip();
+    let mut ws = Workspace::new(&model);
+
+    // the states, generated ahead (contiguous: state k is [k n, (k + 1) n))
+    let mut rng = SplitMix64(42);
+    let (mut qs, mut vs, mut as_) = (
+        Vec::with_capacity(n_states * n),
+        Vec::with_capacity(n_states * n),
+        Vec::with_capacity(n_states * n),
+    );
+    for _ in 0..n_states {
+        for x in [&mut qs, &mut vs, &mut as_] {
+            for _ in 0..n {
+                x.push(rng.next());
+            }
+        }
+    }
+    let lwa = Reference::LocalWorldAligned;
+
+    if n_check > 0 {
+        for k in 0..n_check.min(n_states) {
+            let (q, v, a) = (st(&qs, n, k), st(&vs, n, k), st(&as_, n, k));
+            let m = kinematics::frame_placement(&model, &mut ws, q, tip).expect("fk");
+            let rp: Vec<f64> = m
+                .rotation
+                .iter()
+                .chain(m.translation.iter())
+                .copied()
+                .collect();
+            print_check(k, "fk", &rp);
+            let j = jacobian::frame_jacobian(&model, &mut ws, q, tip, lwa).expect("jacobian");
+            print_check(k, "jacobian", j.iter());
+            let jd = jacobian::frame_jacobian_time_variation(&model, &mut ws, q, v, tip, lwa)
+                .expect("jacobian_dot");
+            print_check(k, "jacobian_dot", jd.iter());
+            let tau = rnea::rnea(&model, &mut ws, q, v, a, &[]).expect("rnea");
+            print_check(k, "rnea", tau.iter());
+            let g = rnea::gravity_torques(&model, &mut ws, q).expect("gravity");
+            print_check(k, "gravity", g.iter());
+            let mm = crba::crba(&model, &mut ws, q).expect("crba");
+            print_check(k, "crba", mm.iter());
+            let qdd = aba::aba(&model, &mut ws, q, v, a, &[]).expect("aba");
+            print_check(k, "aba", qdd.iter());
+            let mi = aba::minv(&model, &mut ws, q).expect("minv");
+            print_check(k, "minv", mi.iter());
+            let c = coriolis::coriolis_matrix(&model, &mut ws, q, v).expect("coriolis");
+            print_check(k, "coriolis", c.iter());
+        }
+        return;
+    }
+
+    let ns = n_states;
+    bench("fk", ns, |k| {
+        let m = kinematics::frame_placement(&model, &mut ws, black_box(st(&qs, n, k)), tip);
+        black_box(m.ok());
+    });
+    bench("jacobian", ns, |k| {
+        let j = jacobian::frame_jacobian(&model, &mut ws, black_box(st(&qs, n, k)), tip, lwa);
+        black_box(j.ok());
+    });
+    bench("jacobian_dot", ns, |k| {
+        let (q, v) = (black_box(st(&qs, n, k)), black_box(st(&vs, n, k)));
+        let jd = jacobian::frame_jacobian_time_variation(&model, &mut ws, q, v, tip, lwa);
+        black_box(jd.ok());
+    });
+    bench("rnea", ns, |k| {
+        let (q, v, a) = (
+            black_box(st(&qs, n, k)),
+            black_box(st(&vs, n, k)),
+            black_box(st(&as_, n, k)),
+        );
+        black_box(rnea::rnea(&model, &mut ws, q, v, a, &[]).ok());
+    });
+    bench("gravity", ns, |k| {
+        black_box(rnea::gravity_torques(&model, &mut ws, black_box(st(&qs, n, k))).ok());
+    });
+    bench("crba", ns, |k| {
+        black_box(crba::crba(&model, &mut ws, black_box(st(&qs, n, k))).ok());
+    });
+    // the third random vector serves as tau
+    bench("aba", ns, |k| {
+        let (q, v, t) = (
+            black_box(st(&qs, n, k)),
+            black_box(st(&vs, n, k)),
+            black_box(st(&as_, n, k)),
+        );
+        black_box(aba::aba(&model, &mut ws, q, v, t, &[]).ok());
+    });
+    bench("minv", ns, |k| {
+        black_box(aba::minv(&model, &mut ws, black_box(st(&qs, n, k))).ok());
+    });
+    bench("coriolis", ns, |k| {
+        let (q, v) = (black_box(st(&qs, n, k)), black_box(st(&vs, n, k)));
+        black_box(coriolis::coriolis_matrix(&model, &mut ws, q, v).ok());
+    });
+}
