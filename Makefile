@@ -19,7 +19,7 @@ $(VENV)/.created:
 	touch $@
 
 $(VENV)/.test-deps: $(VENV)/.created
-	$(PIP) install -q "pytest>=7" "mypy>=1.10" "pin>=3" "example-robot-data>=4"
+	$(PIP) install -q "pytest>=7" "mypy>=1.10" "pin>=3" "example-robot-data>=4" "scipy>=1.10"
 	touch $@
 
 develop: $(VENV)/.created

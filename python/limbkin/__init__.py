@@ -10,6 +10,12 @@ A fast Rust core (``limbkin._limbkin``) with a numpy API::
 Conventions: 6-vectors are ``[linear; angular]``; ``reference`` is ``"local"``,
 ``"world"`` or ``"local_world_aligned"`` (Pinocchio's frames); continuous joints take one
 angle; every input ``q`` of shape ``(dof,)`` may also be a batch ``(B, dof)``.
+
+Analysis and control (the Jacobian put to work): ``Robot.singular_values``,
+``manipulability``, ``singularity``, ``singularity_scan``, the ellipsoids, the statics
+(``wrench_torques``, ``wrench_from_torques``, ``force_capacity``), ``joint_velocities``,
+``follow_path`` along a :mod:`limbkin.path`, and ``ik``; their results are the classes of
+:mod:`limbkin.results`.
 """
 
 from limbkin._limbkin import (
@@ -27,18 +33,24 @@ from limbkin._limbkin import (
     rpy_to_rotation,
 )
 from limbkin.builder import ChainBuilder
-from limbkin import robots
+from limbkin.results import IkResult, ScanResult, SingularityReport, Trajectory
+from limbkin import path, robots
 
 __all__ = [
     "ChainBuilder",
     "ConvergenceError",
+    "IkResult",
     "LimbkinError",
     "ModelError",
     "ModelWarning",
     "Robot",
+    "ScanResult",
     "SingularError",
+    "SingularityReport",
+    "Trajectory",
     "UrdfError",
     "__version__",
+    "path",
     "quaternion_to_rotation",
     "robots",
     "rotation_to_quaternion",

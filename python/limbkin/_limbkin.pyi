@@ -12,6 +12,8 @@ from typing import Any, ClassVar, Literal, TypedDict, final, overload
 
 import numpy as np
 import numpy.typing as npt
+from limbkin.path import Path
+from limbkin.results import IkResult, ScanResult, SingularityReport, Trajectory
 
 __version__: str
 __all__ = [
@@ -37,6 +39,10 @@ _Seed = int | Sequence[int] | np.random.SeedSequence | np.random.BitGenerator | 
 # external wrenches: frame name -> [fx, fy, fz, nx, ny, nz], shape (6,) or (B, 6)
 _Wrenches = dict[str, npt.ArrayLike]
 _TorqueCallback = Callable[[float, _Float64Array, _Float64Array], npt.ArrayLike]
+# rows of the 6 × dof Jacobian [v; ω]: "full", "linear" (0-2), "angular" (3-5) or indices
+_Task = Literal["full", "linear", "angular"] | Sequence[int]
+_InverseMethod = Literal["inverse", "pinv", "dls", "adaptive"]
+_IkTask = Literal["pose", "position", "orientation"]
 
 # Every batched method of Robot, in declaration order (crates/limbkin-py/src/methods.rs;
 # not in __all__, read by the tests): dicts with "name" (str), "inputs" (the per-state
@@ -427,3 +433,170 @@ class Robot:
 
         ``torque``: None (zero), a number or (dof,) array (constant), ``f(t, q, qd)``,
         "pd" or "computed_torque" (gains ``kp``, ``kd``, reference ``q_ref``, ``qd_ref``)."""
+
+    # -- analysis: what the Jacobian says (crates/limbkin-py/src/analysis.rs) -------------
+    def singular_values(
+        self,
+        q: npt.ArrayLike,
+        frame: str | None = None,
+        reference: _Reference = "local_world_aligned",
+        task: _Task = "full",
+    ) -> _Float64Array:
+        """σ_1 ≥ … ≥ σ_k (k = min(m, dof)) of the task Jacobian: (k,) or (B, k)."""
+
+    @overload
+    def manipulability(
+        self,
+        q: Sequence[float],
+        frame: str | None = None,
+        reference: _Reference = "local_world_aligned",
+        task: _Task = "full",
+    ) -> float:
+        """√det(J Jᵀ) of the task Jacobian at one configuration."""
+
+    @overload
+    def manipulability(
+        self,
+        q: Sequence[Sequence[float]],
+        frame: str | None = None,
+        reference: _Reference = "local_world_aligned",
+        task: _Task = "full",
+    ) -> _Float64Array:
+        """√det(J Jᵀ) per row of a batch: (B,)."""
+
+    @overload
+    def manipulability(
+        self,
+        q: npt.ArrayLike,
+        frame: str | None = None,
+        reference: _Reference = "local_world_aligned",
+        task: _Task = "full",
+    ) -> Any:
+        """A float for a (dof,) array, a (B,) array for a (B, dof) batch."""
+
+    def singularity(
+        self,
+        q: npt.ArrayLike,
+        frame: str | None = None,
+        reference: _Reference = "local_world_aligned",
+        task: _Task = "full",
+        tol: float | None = None,
+    ) -> SingularityReport:
+        """Rank, condition, lost task directions and null motions at one configuration (dof,)."""
+
+    def singularity_scan(
+        self,
+        samples: int = 10000,
+        threshold: float = 1e-3,
+        joints: Sequence[int | str] | None = None,
+        seed: int = 0,
+        refine: bool = True,
+        frame: str | None = None,
+        task: _Task = "full",
+    ) -> ScanResult:
+        """Configurations where σ_min < threshold (local minima, no duplicates), sorted by σ_min."""
+
+    def velocity_ellipsoid(
+        self, q: npt.ArrayLike, frame: str | None = None, task: _Task = "linear"
+    ) -> tuple[_Float64Array, _Float64Array]:
+        """Radii σ_i (m,) and axes (m, m) (columns), or (B, m) and (B, m, m)."""
+
+    def force_ellipsoid(
+        self, q: npt.ArrayLike, frame: str | None = None, task: _Task = "linear"
+    ) -> tuple[_Float64Array, _Float64Array]:
+        """Radii 1/σ_i (m,) and axes (m, m) (columns), or (B, m) and (B, m, m)."""
+
+    # -- statics ------------------------------------------------------------------------
+    def wrench_torques(
+        self,
+        q: npt.ArrayLike,
+        wrench: npt.ArrayLike,
+        frame: str | None = None,
+        reference: _Reference = "local_world_aligned",
+        gravity: bool = False,
+    ) -> _Float64Array:
+        """τ = Jᵀ w (+ g(q)) for the wrench (6,) or (B, 6) the frame exerts: (dof,) or (B, dof)."""
+
+    def wrench_from_torques(
+        self,
+        q: npt.ArrayLike,
+        tau: npt.ArrayLike,
+        frame: str | None = None,
+        reference: _Reference = "local_world_aligned",
+        out: _Float64Array | None = None,
+    ) -> _Float64Array:
+        """w = (Jᵀ)⁺ τ, the wrench the torques make the frame exert: (6,) or (B, 6)."""
+
+    @overload
+    def force_capacity(
+        self,
+        q: Sequence[float],
+        direction: npt.ArrayLike,
+        frame: str | None = None,
+        gravity: bool = True,
+    ) -> float:
+        """The largest force (N) along ``direction`` within the effort limits, one configuration."""
+
+    @overload
+    def force_capacity(
+        self,
+        q: Sequence[Sequence[float]],
+        direction: npt.ArrayLike,
+        frame: str | None = None,
+        gravity: bool = True,
+    ) -> _Float64Array:
+        """The largest force per row of a batch: (B,)."""
+
+    @overload
+    def force_capacity(
+        self,
+        q: npt.ArrayLike,
+        direction: npt.ArrayLike,
+        frame: str | None = None,
+        gravity: bool = True,
+    ) -> Any:
+        """A float for one configuration and direction, a (B,) array for a batch of either."""
+
+    # -- control (crates/limbkin-py/src/control.rs) ----------------------------------------
+    def joint_velocities(
+        self,
+        q: npt.ArrayLike,
+        twist: npt.ArrayLike,
+        frame: str | None = None,
+        reference: _Reference = "local_world_aligned",
+        task: _Task = "full",
+        method: _InverseMethod = "pinv",
+        damping: float | None = None,
+        threshold: float | None = None,
+        weights: npt.ArrayLike | None = None,
+        null_gradient: npt.ArrayLike | None = None,
+    ) -> _Float64Array:
+        """q̇ for the task velocity ``twist`` (m,) or (B, m): (dof,) or (B, dof)."""
+
+    def follow_path(
+        self,
+        q0: npt.ArrayLike,
+        path: Path,
+        dt: float,
+        method: _InverseMethod = "adaptive",
+        gain: float = 1.0,
+        task: _Task = "linear",
+        frame: str | None = None,
+        damping: float | None = None,
+        threshold: float | None = None,
+    ) -> Trajectory:
+        """Resolved-rate control of the frame along ``path`` from ``q0`` in steps of ``dt``."""
+
+    def ik(
+        self,
+        target: npt.ArrayLike,
+        q0: npt.ArrayLike | None = None,
+        frame: str | None = None,
+        task: _IkTask = "pose",
+        tol: float = 1e-9,
+        max_iterations: int = 100,
+        restarts: int = 50,
+        seed: int | None = None,
+        raise_on_failure: bool = False,
+    ) -> IkResult:
+        """Joint positions within the limits reaching ``target`` (4×4, 3-vector, or a batch)."""

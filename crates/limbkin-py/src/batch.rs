@@ -97,3 +97,41 @@ where
         }
     })
 }
+
+/// Fills `out` (rows of `stride` values) with `f(row, out_row)` for solves that own their
+/// scratch (IK: one solve costs tens of µs, so rayon splits from `parallel_from` rows, one
+/// row per task at least); GIL released. As in [`run`], each row is computed by exactly the
+/// code of a single call.
+pub fn run_solves<F>(
+    py: Python<'_>,
+    out: &mut [f64],
+    stride: usize,
+    parallel_from: usize,
+    f: F,
+) -> limbkin_core::Result<()>
+where
+    F: Fn(usize, &mut [f64]) -> limbkin_core::Result<()> + Sync,
+{
+    if stride == 0 {
+        return Ok(());
+    }
+    let rows = out.len() / stride;
+    py.detach(|| {
+        let parallel = if rows < parallel_from.max(2) {
+            None
+        } else {
+            thread_pool()
+        };
+        match parallel {
+            Some(threads) => threads.install(|| {
+                out.par_chunks_mut(stride)
+                    .enumerate()
+                    .try_for_each(|(i, row)| f(i, row))
+            }),
+            None => out
+                .chunks_mut(stride)
+                .enumerate()
+                .try_for_each(|(i, row)| f(i, row)),
+        }
+    })
+}

@@ -9,7 +9,8 @@
 //! ModelWarning(UserWarning)   doubtful but common model data
 //! ```
 //! Bad arguments raise the builtins users expect: `ValueError` (shape, NaN/inf, bad
-//! option), `TypeError` (complex, object, string arrays), `KeyError` (unknown frame or joint).
+//! option or parameter, e.g. a damping <= 0), `TypeError` (complex, object, string
+//! arrays), `KeyError` (unknown frame or joint).
 
 use limbkin_core::Error;
 use pyo3::create_exception;
@@ -52,7 +53,9 @@ create_exception!(
 pub fn to_py_err(e: Error) -> PyErr {
     let msg = e.to_string();
     match e {
-        Error::DimensionMismatch { .. } | Error::NonFinite { .. } => PyValueError::new_err(msg),
+        Error::DimensionMismatch { .. }
+        | Error::NonFinite { .. }
+        | Error::InvalidArgument { .. } => PyValueError::new_err(msg),
         Error::UnknownFrame { .. } | Error::UnknownJoint { .. } | Error::InvalidFrameId(_) => {
             PyKeyError::new_err(msg)
         }

@@ -1,7 +1,9 @@
 //! `limbkin._limbkin`: the compiled Python module. Thin wrappers over `limbkin-core`;
 //! the Python package `limbkin` re-exports everything from here.
 
+mod analysis;
 mod batch;
+mod control;
 mod convert;
 mod declare;
 mod dynamics;
@@ -9,6 +11,8 @@ mod errors;
 mod methods;
 mod robot;
 mod rotations;
+mod rows;
+mod scratch;
 mod simulate;
 mod spec;
 

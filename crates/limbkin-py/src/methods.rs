@@ -12,6 +12,7 @@
 //! "local_world_aligned": base axes, both about the frame origin; "world": base axes about
 //! the base origin).
 
+use crate::analysis::wrench_from_torques;
 use crate::declare::batched_methods;
 use crate::dynamics::{reaction_wrenches, MinvMethod};
 use limbkin_core::algo::aba::{aba, forward_dynamics, minv};
@@ -141,4 +142,16 @@ batched_methods! {
     ///
     /// −b q̇ − f_c sign(q̇) − k (q − q_rest): the joints' damping, Coulomb friction and springs.
     fn passive_torques(q, qd) -> [dof] = |m, _, out| passive_torques(m, q, qd, out);
+
+    // --------------------------------------------------------------------- statics
+
+    /// wrench_from_torques(q, tau, frame=None, reference="local_world_aligned", out=None) -> (6,) or (B, 6)
+    ///
+    /// The wrench w = (Jᵀ)⁺ τ `[f; n]` that the joint torques `tau` make `frame` exert on the
+    /// environment (in `reference`, as for `wrench_torques`): the least-squares solution of
+    /// Jᵀ w = τ of minimum norm (SVD; directions the joints cannot push in get 0). The
+    /// inverse of `wrench_torques` where J has full row rank.
+    fn wrench_from_torques(q, tau; frame: FrameId = None, reference: Reference = "local_world_aligned")
+        -> [6]
+        = |m, ws, out| wrench_from_torques(m, ws, q, tau, frame, reference, out);
 }

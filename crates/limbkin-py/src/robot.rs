@@ -53,6 +53,25 @@ impl Robot {
         })
     }
 
+    /// `neutral_configuration()`: zeros, moved inside the limits where 0 is outside (to the
+    /// middle of a bounded range, or the nearest limit).
+    pub(crate) fn neutral(&self) -> Vec<f64> {
+        self.model
+            .joints()
+            .iter()
+            .map(|j| {
+                let l = &j.limits;
+                if l.lower <= 0.0 && 0.0 <= l.upper {
+                    0.0
+                } else if l.is_bounded() {
+                    0.5 * (l.lower + l.upper)
+                } else {
+                    0.0f64.clamp(l.lower, l.upper)
+                }
+            })
+            .collect()
+    }
+
     pub(crate) fn frame(&self, frame: Option<&str>) -> PyResult<FrameId> {
         match frame {
             None => Ok(self.model.tip()),
@@ -387,19 +406,7 @@ impl Robot {
     /// neutral_configuration() -> (dof,): zeros, moved inside the limits where 0 is outside
     /// (to the middle of a bounded range, or the nearest limit).
     fn neutral_configuration<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_iter(
-            py,
-            self.model.joints().iter().map(|j| {
-                let l = &j.limits;
-                if l.lower <= 0.0 && 0.0 <= l.upper {
-                    0.0
-                } else if l.is_bounded() {
-                    0.5 * (l.lower + l.upper)
-                } else {
-                    0.0f64.clamp(l.lower, l.upper)
-                }
-            }),
-        )
+        PyArray1::from_vec(py, self.neutral())
     }
 
     /// random_configuration(n=None, seed=None) -> (dof,) or (n, dof)
