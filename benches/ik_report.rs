@@ -22,6 +22,28 @@ struct Stats {
     restarts: usize,
 }
 
+/// `IkConfig::default()` (at most 50 restarts, no time budget), as Python's `Robot.ik`.
+fn run_default(model: &limbkin_core::Model<f64>, targets: usize) -> Stats {
+    let cases = ik_targets(model, targets, 42);
+    let mut ik = IkSolver::new(model, IkConfig::default());
+    let mut out = vec![0.0; model.dof()];
+    let mut stats = Stats {
+        solved: 0,
+        micros: Vec::with_capacity(targets),
+        restarts: 0,
+    };
+    for (target, start) in &cases {
+        let t0 = Instant::now();
+        let r = ik
+            .solve(model, target, model.tip(), start, &mut out)
+            .expect("valid input");
+        stats.micros.push(t0.elapsed().as_secs_f64() * 1e6);
+        stats.solved += usize::from(r.converged);
+        stats.restarts += r.restarts;
+    }
+    stats
+}
+
 fn run(model: &limbkin_core::Model<f64>, tol: f64, midway: bool, targets: usize) -> Stats {
     let n = model.dof();
     let cases = ik_targets(model, targets, 42);
@@ -104,5 +126,7 @@ fn main() {
         report(name, "random start, 1e-9", &mut a);
         let mut b = run(&model, 1e-5, true, targets);
         report(name, "TRAC-IK: midway start, 1e-5", &mut b);
+        let mut c = run_default(&model, targets);
+        report(name, "defaults (≤ 50 restarts, no budget), 1e-9", &mut c);
     }
 }

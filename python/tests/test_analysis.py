@@ -272,8 +272,6 @@ def test_scan_finds_the_wrist_singularity_of_puma_560_and_stanford() -> None:
             assert robot.singular_values(q)[-1] == pytest.approx(s, abs=1e-15)
 
 
-@pytest.mark.xfail(reason="core bug: the scan's refinement (analysis/scan.rs) does not keep the chosen joints "
-                          "within their limits; the Stanford arm's d3 (limits [0.2, 1] m) is driven to ~0")
 def test_scan_results_lie_within_the_joint_limits() -> None:
     robot = limbkin.robots.stanford()
     scan = robot.singularity_scan(samples=2000, threshold=1e-5, seed=7)

@@ -158,7 +158,7 @@ fn every_algorithm_allocates_nothing<S: Storage>(model: &Model<f64, S>) {
         Profile::Trapezoidal { acceleration: 2.0 },
     )
     .unwrap();
-    let samples = path_samples(&path, 0.01);
+    let samples = path_samples(&path, 0.01).unwrap();
     let mut rec: Vec<Vec<f64>> = [1, 7, 7, 3, 3, 1, 1, 1, 1]
         .iter()
         .map(|w| vec![0.0; w * samples])

@@ -185,7 +185,7 @@ fn exact_inverse_along_abcd_follows_the_slide_formulas_and_blows_up() {
     let dt = 1e-3;
     let mut rr = ResolvedRate::new(&model, InverseMethod::Exact, 0.0);
     rr.task = Some(xy);
-    let k = path_samples(&path, dt);
+    let k = path_samples(&path, dt).unwrap();
     let mut run = Run::new(k, 2);
     let q0 = [0.01, -0.02];
     // the exact inverse at gain 0 may end at the singularity at D: run to just before it
@@ -259,7 +259,7 @@ fn adaptive_damping_keeps_abcd_speeds_bounded_and_tracks() {
         gain,
     );
     rr.task = Some(Task::from_rows(&[0, 1]).unwrap());
-    let k = path_samples(&path, dt);
+    let k = path_samples(&path, dt).unwrap();
     let mut run = Run::new(k, 2);
     follow_path(
         &model,

@@ -375,8 +375,7 @@ impl Robot {
     /// (`refine`), keeps those with σ_min < `threshold`, drops duplicates (every chosen
     /// joint within 1e-3, angles modulo 2π) and returns them sorted by σ_min, at most 1000
     /// (the best). Reproducible: the same `seed` gives the same result. GIL released.
-    /// The refinement does not project back into the limits: a refined configuration may
-    /// lie outside them (check with `within_limits`).
+    /// The refinement stays within the limits (each step is projected into them).
     #[pyo3(
         signature = (samples=10000, threshold=1e-3, joints=None, seed=0, refine=true, frame=None, task=TaskArg::FULL),
         text_signature = "($self, samples=10000, threshold=0.001, joints=None, seed=0, refine=True, frame=None, task=\"full\")"

@@ -445,7 +445,7 @@ impl Robot {
                 path.duration()
             )));
         }
-        let k = path_samples(&path, dt);
+        let k = path_samples(&path, dt).py()?;
         let mut rr = ResolvedRate::new(&self.model, method, gain);
         rr.task = Some(task);
         rr.position_limit_step = Some(dt);

@@ -6,7 +6,8 @@
 //! histogram of `log σ_min` in a first pass over the same seeded samples, so nothing is
 //! stored) to a local minimum of `σ_min` by a Gauss–Newton step on the chosen joints, `Δq = −σ ∇σ / |∇σ|²` (the root of
 //! the linearization; `σ_min` behaves like the distance to the singular set near it), the
-//! gradient by central differences, with backtracking. Minima with `σ_min < threshold`
+//! gradient by central differences, with backtracking, each trial projected into the
+//! joint limits (a singularity outside them is not reported). Minima with `σ_min < threshold`
 //! are kept, duplicates (every chosen joint within `dedup_tol`, revolute angles modulo
 //! 2π) dropped, and the rest sorted by `σ_min`.
 
@@ -316,6 +317,8 @@ fn refine<T: Real, S: Storage>(
             for k in 0..n {
                 trial[k] = q[k] - t * grad[k];
             }
+            // refined configurations stay within the joint limits
+            crate::control::ik::clamp_to_limits(model, trial);
             let s = sigma_min(model, ws, svd, trial, config)?;
             if s < sigma {
                 sigma = s;

@@ -221,11 +221,16 @@ impl<T: Real, S: Storage> JacobianSvd<T, S> {
     }
 
     /// Radii of the force ellipsoid `{f : |Jᵀ f| ≤ 1}` along the columns of [`u`](Self::u):
-    /// `1/σ_i` (∞ where the structure holds the force alone), into `out[..m]`.
+    /// `1/σ_i`, and ∞ for the directions beyond the rank (`σ_i ≤ tol`: the structure holds
+    /// the force alone), into `out[..m]`.
     pub fn force_radii(&self, out: &mut [T]) {
         self.velocity_radii(out);
-        for o in out.iter_mut().take(self.m) {
-            *o = T::one() / *o;
+        for (i, o) in out.iter_mut().enumerate().take(self.m) {
+            *o = if i < self.rank {
+                T::one() / *o
+            } else {
+                T::one() / T::zero()
+            };
         }
     }
 }

@@ -13,7 +13,8 @@
 //! success it shrinks tenfold, down to 10⁻⁶ of the rule's value, so that the last
 //! iterations are Gauss–Newton steps and converge quadratically to 1e-9). An attempt
 //! whose `E` does not halve within 5 iterations is stalled (a local minimum, or pressed
-//! against a limit) and gives way to a restart. When an attempt stalls or runs
+//! against a limit) and gives way to a restart; after 10 restarts the window grows to 20
+//! iterations, for the rare targets that need slow progress. When an attempt stalls or runs
 //! out of iterations, the solver restarts from a random configuration within the limits
 //! (seeded, so a solve is reproducible). Both damping rules are those the Robotics
 //! Toolbox for Python benchmarks as its fastest numerical IK (Haviland & Corke 2023).
@@ -62,6 +63,11 @@ const INITIAL_BOOST: f64 = 1.0;
 /// Iterations over which `E` must at least halve, else the attempt restarts (5: measured
 /// fastest on UR5 and Panda among 3–15, see BENCHMARKS.md).
 const STALL_WINDOW: usize = 5;
+
+/// Restarts after which an attempt is given [`PATIENT_STALL_WINDOW`] iterations to halve `E`.
+const PATIENT_AFTER: usize = 10;
+/// The stall window of the later attempts.
+const PATIENT_STALL_WINDOW: usize = 20;
 
 /// Solver options.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -235,7 +241,14 @@ impl<T: Real, S: Storage> IkSolver<T, S> {
                     self.q[k] = rng.joint_position(joint);
                 }
             }
-            let (report, cost) = self.attempt(model, target, frame, &mut iterations)?;
+            // the first attempts give up early on a stall; later ones (hard targets) are
+            // allowed to converge slowly
+            let window = if attempt < PATIENT_AFTER {
+                STALL_WINDOW
+            } else {
+                PATIENT_STALL_WINDOW
+            };
+            let (report, cost) = self.attempt(model, target, frame, &mut iterations, window)?;
             if cost < best_cost {
                 best_cost = cost;
                 best = report;
@@ -257,6 +270,7 @@ impl<T: Real, S: Storage> IkSolver<T, S> {
         target: &SE3<T>,
         frame: FrameId,
         iterations: &mut usize,
+        stall_window: usize,
     ) -> Result<(IkReport<T>, T)> {
         let c = self.config;
         let n = model.dof();
@@ -280,7 +294,7 @@ impl<T: Real, S: Storage> IkSolver<T, S> {
             }
             // stalled: less than a halving of E over STALL_WINDOW iterations means a local
             // minimum or a joint limit; better to restart than to crawl
-            if it > 0 && it % STALL_WINDOW == 0 {
+            if it > 0 && it % stall_window == 0 {
                 if cost > cost_checkpoint * half {
                     break;
                 }

@@ -273,10 +273,27 @@ pub struct PathRecord<'a, T> {
     pub scale: &'a mut [T],
 }
 
-/// The number of samples [`follow_path`] writes: `⌈duration / dt⌉ + 1`.
-pub fn path_samples<T: Real>(path: &Path<'_, T>, dt: T) -> usize {
+/// The most samples [`follow_path`] writes (a path that needs more is an error, not a
+/// silently truncated or overflowing run).
+pub const MAX_PATH_SAMPLES: usize = 100_000_000;
+
+/// The number of samples [`follow_path`] writes: `⌈duration / dt⌉ + 1`;
+/// [`Error::InvalidArgument`] for a non-positive `dt` or more than [`MAX_PATH_SAMPLES`].
+pub fn path_samples<T: Real>(path: &Path<'_, T>, dt: T) -> Result<usize> {
+    if !(dt.is_finite() && dt > T::zero()) {
+        return Err(Error::InvalidArgument {
+            argument: "dt",
+            requirement: "must be finite and > 0",
+        });
+    }
     let steps: f64 = nalgebra::convert_unchecked((path.duration() / dt).ceil());
-    steps as usize + 1
+    if !(steps.is_finite() && steps < MAX_PATH_SAMPLES as f64) {
+        return Err(Error::InvalidArgument {
+            argument: "dt",
+            requirement: "too small for the path's duration (more than 1e8 samples)",
+        });
+    }
+    Ok(steps as usize + 1)
 }
 
 /// Drives `frame` along `path` from `q0` with steps of `dt` (position task; `rr.task`
@@ -295,13 +312,7 @@ pub fn follow_path<T: Real, S: Storage>(
 ) -> Result<usize> {
     let n = model.dof();
     check_state(model, ws, q0)?;
-    if !(dt.is_finite() && dt > T::zero()) {
-        return Err(Error::InvalidArgument {
-            argument: "dt",
-            requirement: "must be finite and > 0",
-        });
-    }
-    let k_max = path_samples(path, dt);
+    let k_max = path_samples(path, dt)?;
     for (name, len, want) in [
         ("t", out.t.len(), k_max),
         ("q", out.q.len(), k_max * n),
