@@ -12,7 +12,7 @@ from typing import TextIO
 import numpy as np
 import numpy.typing as npt
 
-from limbkin import robots
+from limbkin import path, robots
 from limbkin.builder import ChainBuilder
 
 ROWS = [0, 1, 5]  # (x, y, rotation about z) rows of a planar arm's 6 × n Jacobian
@@ -89,11 +89,6 @@ def planar_2r(out: TextIO) -> None:
     j0 = arm.jacobian([q[0], 0.0])[ROWS][:2]
     _check(out, "columns at q2 = 0: (-2 s1, 2 c1), (-s1, c1)", j0.T, np.array([[-2 * s1, 2 * c1], [-s1, c1]]))
     _check(out, "first column at q2 = pi (singular)", arm.jacobian([q[0], math.pi])[ROWS][:2, 0], np.zeros(2))
-    out.write("    det J_v along a path A -> B -> C -> D (q2 from 1.5 to -1.5 rad):\n")
-    for q2 in np.linspace(1.5, -1.5, 7):
-        d = np.linalg.det(arm.jacobian([0.3, q2])[[0, 1]])
-        flag = "  <- singular (arm stretched)" if abs(d) < 1e-12 else ""
-        out.write(f"      q2 = {q2:+.2f}   det = {d:+.4f}{flag}\n")
     f = np.array([0.0, -1.0])
     tau = j[:2].T @ f
     _check(out, "statics: tau = J^T f for a 1 N force along -y", tau,
@@ -157,10 +152,81 @@ def dynamics(out: TextIO) -> None:
            np.array([(m1 * lc1 + m2 * l1) * g * c1 + m2 * lc2 * g * c12, m2 * lc2 * g * c12]))
 
 
+def _slide_speeds(q: npt.NDArray[np.float64], vx: float, vy: float) -> npt.NDArray[np.float64]:
+    """The slide's joint speeds of the planar 2R arm (l1 = l2 = 1) for a tip velocity."""
+    c1, s1, c12, s12, s2 = math.cos(q[0]), math.sin(q[0]), math.cos(q[0] + q[1]), math.sin(q[0] + q[1]), math.sin(q[1])
+    return np.array([(c12 * vx + s12 * vy) / s2, -((c1 + c12) * vx + (s1 + s12) * vy) / s2])
+
+
+def jacobian_at_work(out: TextIO) -> None:
+    out.write("\n5. The Jacobian put to work: inverses, singularities, statics, resolved-rate control\n")
+    rp = robots.rp_polar()
+    _check(out, "RP arm at q = (0, 0.5 m): qdot for (xdot, ydot) = (1, 1) m/s  [joint_velocities, inverse]",
+           rp.joint_velocities([0.0, 0.5], [1.0, 1.0], task=[0, 1], method="inverse"), np.array([2.0, 1.0]))
+    _check(out, "RRP arm at q = (0, -90 deg, 2): qdot for v = (0, 4, 2)  [joint_velocities, inverse]",
+           robots.rrp().joint_velocities([0.0, -math.pi / 2, 2.0], [0.0, 4.0, 2.0], task="linear", method="inverse"),
+           np.array([2.0, -1.0, 0.0]))
+    arm = robots.planar_2r(1.0, 1.0)
+    q1 = 0.4
+    rep = arm.singularity([q1, 0.0], task=[0, 1])
+    _check(out, "2R arm stretched (q2 = 0, points A and D): rank, manipulability", [rep.rank, rep.manipulability],
+           [1.0, 0.0])
+    lost = rep.lost_directions[:, 0] * np.sign(rep.lost_directions[0, 0])
+    _check(out, "   the direction the tip cannot move in: along the arm, (c1, s1)", lost,
+           np.array([math.cos(q1), math.sin(q1)]))
+    rep = arm.singularity([q1, math.pi], task=[0, 1])
+    null = rep.null_motions[:, 0] * np.sign(rep.null_motions[0, 0])
+    _check(out, "2R arm folded (q2 = pi, point B): joint 1 alone moves nothing", null, np.array([1.0, 0.0]), tol=1e-9)
+    scan = arm.singularity_scan(samples=2000, threshold=1e-8, joints=[1], task=[0, 1], seed=1)
+    _check(out, "singularity scan over q2 finds |q2| = 0 and pi", sorted({round(abs(float(q[1])), 6) for q in scan.q}),
+           [0.0, round(math.pi, 6)], tol=1e-6)
+    q = np.array([0.3, 0.9])
+    c12 = math.cos(q.sum())
+    _check(out, "pressing 1 N along -y: tau = J^T f  [wrench_torques]", arm.wrench_torques(q, [0, -1, 0, 0, 0, 0]),
+           np.array([-(math.cos(q[0]) + c12), -c12]))
+
+    out.write("    the path A (2, 0) -> B (eps, 0) -> C (0, eps) -> D (0, 2) at 1 m/s, eps = 0.05, dt = 1 ms,\n"
+              "    from the lecture's first sample q = (0.01, -0.02) rad:\n")
+    eps = 0.05
+    a, b, c = (2 * math.cos(0.01), 0.0), (eps, 0.0), (0.0, eps)
+    d_exact, dt = (0.0, 2 * math.cos(0.01)), 1e-3  # the exact inverse stops just before D
+    exact = arm.follow_path([0.01, -0.02], path.waypoints([a, b, c, d_exact], speed=1.0), dt, method="inverse",
+                            gain=0.0, task=[0, 1])
+    # the tip velocity of each segment, at 1 m/s
+    corners = np.array([a, b, c, d_exact])
+    lengths = np.linalg.norm(np.diff(corners, axis=0), axis=1)
+    ends = np.cumsum(lengths)
+    worst = 0.0
+    for t, qk, qdk in zip(exact.t[:-1], exact.q[:-1], exact.qd[:-1]):
+        seg = min(int(np.searchsorted(ends, t, side="right")), 2)
+        v = (corners[seg + 1] - corners[seg]) / lengths[seg]
+        worst = max(worst, float(np.max(np.abs(qdk - _slide_speeds(qk, v[0], v[1])) / (1 + np.abs(qdk)))))
+    _check(out, "   exact inverse: qdot = the slide's formulas at every sample (largest relative deviation)",
+           worst, 0.0, tol=1e-9)
+    eps_damping = 0.05
+    adaptive = arm.follow_path([0.01, -0.02], path.waypoints([a, b, c, (0.0, 2.0)], speed=1.0), dt,
+                               method="adaptive", threshold=eps_damping, damping=eps_damping, gain=10.0, task=[0, 1])
+    out.write("      segment      exact max|qdot|   adaptive max|qdot|   adaptive max tracking error\n")
+    for name, lo, hi in [("near A", 0.0, 0.1), ("A -> B", 0.1, 1.9), ("B -> C", 1.9, 2.1),
+                         ("C -> D", 2.1, 3.85), ("near D", 3.85, 4.1)]:
+        e = (exact.t >= lo) & (exact.t < hi)
+        m = (adaptive.t >= lo) & (adaptive.t < hi)
+        out.write(f"      {name:9s} {np.abs(exact.qd[e]).max():14.2f} rad/s {np.abs(adaptive.qd[m]).max():14.2f} rad/s"
+                  f" {1000 * adaptive.error[m].max():18.2f} mm\n")
+    turn = (exact.t > 1.9) & (exact.t < 2.1)
+    _check(out, "   q2 where q1dot peaks, turning round between B and C (deg; the slides: almost -180)",
+           math.degrees(exact.q[turn][np.argmax(np.abs(exact.qd[turn, 0])), 1]), -180.0, tol=5.0)
+    bound = 1.0 / eps_damping
+    cmd = np.linalg.norm(np.gradient(adaptive.x_desired[:, :2], dt, axis=0), axis=1) + 10.0 * adaptive.error
+    _check(out, f"   adaptive damping (eps = lambda_max = {eps_damping}): |qdot| <= |xdot_cmd| / eps everywhere",
+           bool(np.all(np.linalg.norm(adaptive.qd, axis=1) <= bound * cmd * (1 + 1e-9) + 1e-12)), True)
+
+
 def run(out: TextIO) -> None:
     out.write("limbkin demo: the lecture's worked examples, computed by the library\n")
     rp_polar(out)
     rrp(out)
     planar_2r(out)
     dynamics(out)
+    jacobian_at_work(out)
     out.write("\nall worked examples agree with the slides\n")
