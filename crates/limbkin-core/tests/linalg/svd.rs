@@ -230,9 +230,9 @@ proptest! {
     }
 }
 
-/// Long randomized stress run (release recommended):
+/// Randomized stress run (a long one in release):
 /// `STRESS_N=3000000 cargo test --release -p limbkin-core --test limbkin_core_tests stress`
-/// (`STRESS_N` sets the number of matrices, default 100 000).
+/// (`STRESS_N` sets the number of matrices, default 3000).
 #[test]
 fn stress() {
     use rand::Rng;
