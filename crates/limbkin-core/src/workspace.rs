@@ -7,7 +7,7 @@
 
 use crate::model::frame::FrameId;
 use crate::model::Model;
-use crate::spatial::{force::Force, inertia::Inertia, motion::Motion, se3::SE3};
+use crate::spatial::{force::Force, motion::Motion, se3::SE3};
 use crate::storage::{DefaultStorage, Element, JacobianBuf, List, MatrixBuf, Storage, VectorBuf};
 use crate::Real;
 use nalgebra::Matrix6;
@@ -83,8 +83,6 @@ pub struct RneaData<T: Real, S: Storage> {
 /// Composite rigid-body algorithm.
 #[derive(Clone, Debug)]
 pub struct CrbaData<T: Real, S: Storage> {
-    /// Composite rigid-body inertias, body frames.
-    pub ycrb: S::Bodies<Inertia<T>>,
     /// Mass matrix `M(q)` (full, symmetric).
     pub mass_matrix: S::Matrix<T>,
 }
@@ -210,7 +208,6 @@ impl<T: Real, S: Storage> Workspace<T, S> {
                 tau: vector(n),
             },
             crba: CrbaData {
-                ycrb: list(b, Inertia::zero()),
                 mass_matrix: matrix(n),
             },
             aba: AbaData {
@@ -272,13 +269,12 @@ pub fn workspace_bytes<T: Real, S: Storage>(model: &Model<T, S>) -> usize {
     use core::mem::size_of;
     let heap = if S::MAX_JOINTS == usize::MAX {
         let (n, b, f) = (model.dof(), model.dof() + 1, model.frames().len());
-        // per body: 2 poses, 4 motions (v, a, ov, c), 5 forces (f, f_ext ×2, pA, U),
-        // a composite inertia and an articulated inertia; per frame: a pose;
+        // per body: 2 poses, 4 motions (v, a, ov, c), 5 forces (f, f_ext ×2, pA, U)
+        // and an articulated inertia; per frame: a pose;
         // 13 joint vectors, 3 n × n matrices, 7 6 × n matrices
         b * (2 * size_of::<SE3<T>>()
             + 4 * size_of::<Motion<T>>()
             + 5 * size_of::<Force<T>>()
-            + size_of::<Inertia<T>>()
             + size_of::<Matrix6<T>>())
             + f * size_of::<SE3<T>>()
             + size_of::<T>() * (13 * n + 3 * n * n + 7 * 6 * n)

@@ -58,7 +58,7 @@ pub fn minv_cholesky<'w, T: Real, S: Storage>(
     q: &[T],
 ) -> Result<&'w S::Matrix<T>> {
     check_state(model, ws, q)?;
-    crba_unchecked(model, &mut ws.kin, &mut ws.crba, q);
+    crba_unchecked(model, &mut ws.kin, &mut ws.jac, &mut ws.crba, q);
     let n = model.dof();
     let mut minv = ws.minv.minv.view_mut();
     minv.copy_from(&ws.crba.mass_matrix.view());

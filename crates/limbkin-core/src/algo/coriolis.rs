@@ -97,7 +97,7 @@ pub fn lagrange_torques<'w, T: Real, S: Storage>(
     check_vector("qd", qd, n)?;
     check_vector("qdd", qdd, n)?;
     coriolis_matrix(model, ws, q, qd)?;
-    crba_unchecked(model, &mut ws.kin, &mut ws.crba, q);
+    crba_unchecked(model, &mut ws.kin, &mut ws.jac, &mut ws.crba, q);
     rnea_unchecked(model, &mut ws.kin, &mut ws.rnea, q, None, None, &[])?; // τ = g(q)
     let (m, c, tau) = (
         &ws.crba.mass_matrix,

@@ -50,7 +50,7 @@ pub(crate) fn world_columns<T: Real, S: Storage>(
     upto: usize,
 ) {
     for (i, joint) in model.joints()[..upto].iter().enumerate() {
-        let s = kin.o_m_i[i + 1].act_motion(&joint.motion_subspace());
+        let s = joint.motion_subspace_in(&kin.o_m_i[i + 1]);
         set_column(&mut jac.world_jacobian, i, &s);
     }
 }

@@ -120,6 +120,31 @@ impl<T: Real> Joint<T> {
         }
     }
 
+    /// The axis in the frame `o_m_i` maps joint coordinates to: `R a`, a column pick for a
+    /// coordinate axis.
+    #[inline]
+    fn axis_in(&self, o_m_i: &SE3<T>) -> Vector3<T> {
+        let r = &o_m_i.rotation;
+        match self.axis_kind {
+            AxisKind::X => r.column(0) * self.axis_sign,
+            AxisKind::Y => r.column(1) * self.axis_sign,
+            AxisKind::Z => r.column(2) * self.axis_sign,
+            AxisKind::General => r * self.axis,
+        }
+    }
+
+    /// The motion subspace seen from another frame, `oX_i S_i` when `o_m_i = oMi`:
+    /// `[p × R a; R a]` (revolute) or `[R a; 0]` (prismatic) — the joint's column of the
+    /// WORLD Jacobian.
+    #[inline]
+    pub(crate) fn motion_subspace_in(&self, o_m_i: &SE3<T>) -> Motion<T> {
+        let a = self.axis_in(o_m_i);
+        match self.kind {
+            JointKind::Revolute => Motion::new(o_m_i.translation.cross(&a), a),
+            JointKind::Prismatic => Motion::new(a, Vector3::zeros()),
+        }
+    }
+
     /// `li_m_i(q) = placement · X_J(q)`, with one `sin_cos` for a revolute joint.
     ///
     /// # Example

@@ -97,6 +97,28 @@ impl<T: Real> Inertia<T> {
         }
     }
 
+    /// The same inertia expressed in frame `a` (`a_m_b = aMb`, `self` in `b`), by its
+    /// moments about `a`'s origin: `c_a = R c + p`, `I_o = R I_c Rᵀ + m [c_a]×ᵀ[c_a]×`.
+    #[inline]
+    pub(crate) fn at_origin_of(&self, a_m_b: &SE3<T>) -> OriginInertia<T> {
+        let c = a_m_b.transform_point(&self.com);
+        let h = c * self.mass;
+        // m [c]×ᵀ[c]× = m (|c|² E − c cᵀ) = (h·c) E − h cᵀ
+        let mut rotational = rotate_symmetric(&a_m_b.rotation, &self.rotational);
+        let hc = h.dot(&c);
+        for col in 0..3 {
+            for row in 0..3 {
+                rotational[(row, col)] -= h[row] * c[col];
+            }
+            rotational[(col, col)] += hc;
+        }
+        OriginInertia {
+            mass: self.mass,
+            first_moment: h,
+            rotational,
+        }
+    }
+
     /// Rotational inertia about the frame origin: `I_c + m [c]×ᵀ [c]×` (parallel axes).
     pub fn rotational_at_origin(&self) -> Matrix3<T> {
         let s = skew(&self.com);
@@ -151,5 +173,68 @@ impl<T: Real> core::ops::Add for Inertia<T> {
 impl<T: Real> core::ops::AddAssign for Inertia<T> {
     fn add_assign(&mut self, o: Self) {
         *self = *self + o;
+    }
+}
+
+/// `R S Rᵀ` for a symmetric `S`: the upper triangle from `A = R S`, then mirrored, so the
+/// result is exactly symmetric.
+#[inline]
+fn rotate_symmetric<T: Real>(r: &Matrix3<T>, s: &Matrix3<T>) -> Matrix3<T> {
+    let a = r * s;
+    let mut out = Matrix3::zeros();
+    for col in 0..3 {
+        for row in 0..=col {
+            let x =
+                a[(row, 0)] * r[(col, 0)] + a[(row, 1)] * r[(col, 1)] + a[(row, 2)] * r[(col, 2)];
+            out[(row, col)] = x;
+            out[(col, row)] = x;
+        }
+    }
+    out
+}
+
+/// A spatial inertia by its moments about the origin of the frame it is expressed in:
+/// mass `m`, first moment `h = m c` and rotational inertia about the origin
+/// `I_o = I_c + m [c]×ᵀ[c]×` — the blocks of the 6×6 matrix `[[m E, −[h]×], [[h]×, I_o]]`
+/// (Featherstone 2008, eq. 2.63). Inertias expressed in one frame add block by block, which
+/// makes this the form for composite inertias accumulated in one frame (CRBA in WORLD).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct OriginInertia<T: Real> {
+    /// Mass `m`.
+    pub mass: T,
+    /// First moment of mass `h = m c`.
+    pub first_moment: Vector3<T>,
+    /// Rotational inertia about the frame origin `I_o`, symmetric.
+    pub rotational: Matrix3<T>,
+}
+
+impl<T: Real> OriginInertia<T> {
+    /// The inertia of nothing.
+    #[inline]
+    pub fn zero() -> Self {
+        Self {
+            mass: T::zero(),
+            first_moment: Vector3::zeros(),
+            rotational: Matrix3::zeros(),
+        }
+    }
+
+    /// Momentum `I·m`: `f = m v − h × ω`, `n = I_o ω + h × v`.
+    #[inline]
+    pub fn mul_motion(&self, m: &Motion<T>) -> Force<T> {
+        Force {
+            linear: m.linear * self.mass - self.first_moment.cross(&m.angular),
+            angular: self.rotational * m.angular + self.first_moment.cross(&m.linear),
+        }
+    }
+}
+
+impl<T: Real> core::ops::AddAssign for OriginInertia<T> {
+    /// Two bodies rigidly joined, both expressed in the same frame.
+    #[inline]
+    fn add_assign(&mut self, o: Self) {
+        self.mass += o.mass;
+        self.first_moment += o.first_moment;
+        self.rotational += o.rotational;
     }
 }
