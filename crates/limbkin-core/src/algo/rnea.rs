@@ -11,6 +11,15 @@
 //!                 f_{i-1} += X_i f_i
 //! ```
 //! Newton's and Euler's laws per body (lecture notes, "Newton's Second Law of Motion").
+//!
+//! Gravity alone (`q̇ = q̈ = 0`) needs no recursion on motions: every body has the base's
+//! acceleration `-g`, so its wrench in WORLD is its weight at its centre of mass, and the
+//! wrench a joint transmits is the weight of everything it carries:
+//! ```text
+//! F = 0
+//! for i = n..1:   c_i = oM_i c_i^local;  F += (m_i (-g), c_i × m_i (-g))   (WORLD)
+//!                 f_i = oX_i⁻* F;  τ_i = S_iᵀ f_i                            (joint frame)
+//! ```
 
 use super::external::{gather_external, ExternalWrench};
 use super::kinematics::forward_kinematics_unchecked;
@@ -58,7 +67,7 @@ pub(crate) fn rnea_unchecked<T: Real, S: Storage>(
     ws.f[0] = Force::zero();
     for (k, joint) in model.joints().iter().enumerate().rev() {
         let i = k + 1;
-        let mut tau = joint.motion_subspace().dot(&ws.f[i]);
+        let mut tau = joint.project_force(&ws.f[i]);
         if let Some(qdd) = qdd {
             tau += joint.armature * qdd[k];
         }
@@ -67,6 +76,30 @@ pub(crate) fn rnea_unchecked<T: Real, S: Storage>(
         ws.f[i - 1] += f_parent;
     }
     Ok(())
+}
+
+/// [`gravity_torques`] on checked inputs: the weights of the subtrees (module docs). Fills
+/// `kin` (poses), `rnea.f` and `rnea.tau` as [`rnea_unchecked`] does with `q̇ = q̈ = 0`.
+fn gravity_unchecked<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    kin: &mut KinematicsData<T, S>,
+    ws: &mut RneaData<T, S>,
+    q: &[T],
+) {
+    forward_kinematics_unchecked(model, kin, q);
+    let g = *model.gravity();
+    let mut carried = Force::zero(); // WORLD, moment about the base origin
+    for (k, joint) in model.joints().iter().enumerate().rev() {
+        let i = k + 1;
+        let o_m_i = &kin.o_m_i[i];
+        let weight = g * -joint.inertia.mass;
+        carried.linear += weight;
+        carried.angular += o_m_i.transform_point(&joint.inertia.com).cross(&weight);
+        let f = o_m_i.act_inv_force(&carried);
+        ws.tau[k] = joint.project_force(&f);
+        ws.f[i] = f;
+    }
+    ws.f[0] = carried;
 }
 
 /// Inverse dynamics `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) - Σ Jᵀ f_ext` (plus armature · q̈).
@@ -118,7 +151,7 @@ pub fn gravity_torques<'w, T: Real, S: Storage>(
     q: &[T],
 ) -> Result<&'w S::Vector<T>> {
     check_state(model, ws, q)?;
-    rnea_unchecked(model, &mut ws.kin, &mut ws.rnea, q, None, None, &[])?;
+    gravity_unchecked(model, &mut ws.kin, &mut ws.rnea, q);
     Ok(&ws.rnea.tau)
 }
 

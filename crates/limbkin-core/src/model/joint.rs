@@ -2,7 +2,9 @@
 
 use crate::model::limits::JointLimits;
 use crate::model::name::Name;
-use crate::spatial::{inertia::Inertia, motion::Motion, rotation::rodrigues, se3::SE3};
+use crate::spatial::{
+    force::Force, inertia::Inertia, motion::Motion, rotation::rodrigues, se3::SE3,
+};
 use crate::Real;
 use nalgebra::{Matrix3, Vector3};
 
@@ -142,6 +144,22 @@ impl<T: Real> Joint<T> {
         match self.kind {
             JointKind::Revolute => Motion::new(o_m_i.translation.cross(&a), a),
             JointKind::Prismatic => Motion::new(a, Vector3::zeros()),
+        }
+    }
+
+    /// `S_iᵀ f`: the joint torque (or force) of a wrench in the joint frame — one entry of
+    /// `f` for a coordinate axis.
+    #[inline]
+    pub(crate) fn project_force(&self, f: &Force<T>) -> T {
+        let v = match self.kind {
+            JointKind::Revolute => &f.angular,
+            JointKind::Prismatic => &f.linear,
+        };
+        match self.axis_kind {
+            AxisKind::X => v.x * self.axis_sign,
+            AxisKind::Y => v.y * self.axis_sign,
+            AxisKind::Z => v.z * self.axis_sign,
+            AxisKind::General => v.dot(&self.axis),
         }
     }
 
