@@ -7,39 +7,70 @@
 //! ```
 //! which gives the Christoffel symbols `C_ij = Σ_k Γ_ijk q̇_k`, so `Ṁ − 2C` is skew-symmetric
 //! and `C q̇ = h − g`.
+//!
+//! On a serial chain the columns of `J_b` are the joint columns `J_j = oX_j S_j` (`j ≤ b`)
+//! and those of `J̇_b` are `J̇_j = ov_j × J_j`, so the bodies a pair `(i, j)` sees are the
+//! subtree of `k = max(i, j)`, and with the composites `Ic_k = Σ_{b ≥ k} I_b`,
+//! `Bc_k = Σ_{b ≥ k} B_b` (WORLD, as Pinocchio's `computeCoriolisMatrix`):
+//! ```text
+//! for k = n..1:  Ic += I_k;  Bc += B(I_k, ov_k)
+//!                C_kj = (Ic J_k)ᵀ J̇_j + (Bcᵀ J_k)ᵀ J_j      for j ≤ k   (row k)
+//!                C_ik = J_iᵀ (Ic J̇_k + Bc J_k)               for i < k   (column k)
+//! ```
+//! In blocks, with the momentum `(f, n) = I v`, `[x]×` the cross-product matrix and
+//! `I = [[m E, −[h]×], [[h]×, I_o]]`, the two `m E` blocks cancel and the lower-left block
+//! is `[m v + ω × h − f]× = 0`, leaving
+//! ```text
+//! B(I, v) = [[0, −[f]×], [0, ½ ([ω]× I_o − I_o [ω]× − [v]×[h]× − [h]×[v]× − [n]×)]]
+//! ```
+//! so `B` reads only the angular part of a twist and `Bc` is a vector and a 3 × 3 block.
 
 use super::crba::crba_unchecked;
 use super::jacobian::{column, joint_jacobians, set_column};
 use super::rnea::rnea_unchecked;
 use crate::error::{check_state, check_vector, Result};
 use crate::model::Model;
-use crate::spatial::{force::Force, motion::Motion};
-use crate::storage::{JacobianBuf, MatrixBuf, Storage};
+use crate::spatial::{inertia::OriginInertia, motion::Motion};
+use crate::storage::Storage;
 use crate::workspace::Workspace;
 use crate::Real;
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::{Matrix3, Vector3};
 
-fn unit<T: Real>(k: usize) -> Vector6<T> {
-    let mut e = Vector6::zeros();
-    e[k] = T::one();
-    e
-}
-
-/// `B(I, v)` as a 6×6 matrix, column by column from the operators themselves.
-fn b_matrix<T: Real>(i6: &Matrix6<T>, v: &Motion<T>) -> Matrix6<T> {
-    let iv = Force::from_vector(&(i6 * v.to_vector()));
+/// The two non-zero blocks of `B(I, v)` (module docs): the force `f` of the momentum `I v`
+/// (upper right block `−[f]×`) and the lower right block.
+fn b_blocks<T: Real>(inertia: &OriginInertia<T>, v: &Motion<T>) -> (Vector3<T>, Matrix3<T>) {
+    let momentum = inertia.mul_motion(v);
+    let (w, lin, h, io) = (
+        &v.angular,
+        &v.linear,
+        &inertia.first_moment,
+        &inertia.rotational,
+    );
+    // [ω]× I_o, column by column; [ω]× I_o − I_o [ω]× = A + Aᵀ since I_o is symmetric;
+    // [v]×[h]× + [h]×[v]× = h vᵀ + v hᵀ − 2 (v·h) E
+    let a = Matrix3::from_columns(&[
+        w.cross(&io.column(0)),
+        w.cross(&io.column(1)),
+        w.cross(&io.column(2)),
+    ]);
+    let vh = lin.dot(h);
     let half: T = nalgebra::convert(0.5);
-    let mut b = Matrix6::zeros();
-    for k in 0..6 {
-        let m = Motion::from_vector(&unit(k));
-        let col = v
-            .cross_force(&Force::from_vector(&(i6 * m.to_vector())))
-            .to_vector()
-            - i6 * v.cross_motion(&m).to_vector()
-            + m.cross_force(&iv).to_vector();
-        b.set_column(k, &(col * half));
+    let n = &momentum.angular;
+    let mut out = Matrix3::zeros();
+    for c in 0..3 {
+        for r in 0..3 {
+            out[(r, c)] = (a[(r, c)] + a[(c, r)] - h[r] * lin[c] - lin[r] * h[c]) * half;
+        }
+        out[(c, c)] += vh;
     }
-    b
+    // − ½ [n]×
+    out[(1, 0)] -= n.z * half;
+    out[(0, 1)] += n.z * half;
+    out[(2, 0)] += n.y * half;
+    out[(0, 2)] -= n.y * half;
+    out[(2, 1)] -= n.x * half;
+    out[(1, 2)] += n.x * half;
+    (momentum.linear, out)
 }
 
 /// The Coriolis matrix `C(q, q̇)` (Christoffel-consistent; Pinocchio's `computeCoriolisMatrix`).
@@ -65,19 +96,30 @@ pub fn coriolis_matrix<'w, T: Real, S: Storage>(
         set_column(&mut jac.world_jacobian_dot, k, &ov.cross_motion(&j));
     }
     let c = &mut ws.coriolis.coriolis;
-    c.view_mut().fill(T::zero());
-    let (jw, jw_dot) = (jac.world_jacobian.view(), jac.world_jacobian_dot.view());
-    for b in 1..=n {
-        let i6 = model.joints()[b - 1]
-            .inertia
-            .transformed(&kin.o_m_i[b])
-            .matrix();
-        let bm = b_matrix(&i6, &jac.ov[b]);
-        for j in 0..b {
-            let g = i6 * jw_dot.column(j) + bm * jw.column(j);
-            for i in 0..b {
-                c[(i, j)] += jw.column(i).dot(&g);
-            }
+    let (jw, jw_dot) = (&jac.world_jacobian, &jac.world_jacobian_dot);
+    let mut ic = OriginInertia::zero();
+    // Bc = [[0, −[bc_force]×], [0, bc_angular]]
+    let (mut bc_force, mut bc_angular) = (Vector3::zeros(), Matrix3::zeros());
+    for k in (0..n).rev() {
+        let inertia = model.joints()[k].inertia.at_origin_of(&kin.o_m_i[k + 1]);
+        let (f, b) = b_blocks(&inertia, &jac.ov[k + 1]);
+        ic += inertia;
+        bc_force += f;
+        bc_angular += b;
+        let (jk, jk_dot) = (column(jw, k), column(jw_dot, k));
+        // row k: C_kj = (Ic J_k)ᵀ J̇_j + (Bcᵀ J_k)ᵀ J_j, where Bcᵀ J_k = [0; f × v_k + Bᵀ ω_k]
+        let ic_jk = ic.mul_motion(&jk);
+        let bt_jk = bc_force.cross(&jk.linear) + bc_angular.tr_mul(&jk.angular);
+        for j in 0..=k {
+            let (jj, jj_dot) = (column(jw, j), column(jw_dot, j));
+            c[(k, j)] = jj_dot.dot(&ic_jk) + jj.angular.dot(&bt_jk);
+        }
+        // column k: C_ik = J_iᵀ (Ic J̇_k + Bc J_k), where Bc J_k = [−f × ω_k; B ω_k]
+        let mut g = ic.mul_motion(&jk_dot);
+        g.linear -= bc_force.cross(&jk.angular);
+        g.angular += bc_angular * jk.angular;
+        for i in 0..k {
+            c[(i, k)] = column(jw, i).dot(&g);
         }
     }
     Ok(&ws.coriolis.coriolis)
