@@ -2,7 +2,9 @@
 
 use crate::model::limits::JointLimits;
 use crate::model::name::Name;
-use crate::spatial::{inertia::Inertia, motion::Motion, rotation::rodrigues, se3::SE3};
+use crate::spatial::{
+    force::Force, inertia::Inertia, motion::Motion, rotation::rodrigues, se3::SE3,
+};
 use crate::Real;
 use nalgebra::{Matrix3, Vector3};
 
@@ -117,6 +119,47 @@ impl<T: Real> Joint<T> {
         match self.kind {
             JointKind::Revolute => Motion::new(Vector3::zeros(), self.axis),
             JointKind::Prismatic => Motion::new(self.axis, Vector3::zeros()),
+        }
+    }
+
+    /// The axis in the frame `o_m_i` maps joint coordinates to: `R a`, a column pick for a
+    /// coordinate axis.
+    #[inline]
+    fn axis_in(&self, o_m_i: &SE3<T>) -> Vector3<T> {
+        let r = &o_m_i.rotation;
+        match self.axis_kind {
+            AxisKind::X => r.column(0) * self.axis_sign,
+            AxisKind::Y => r.column(1) * self.axis_sign,
+            AxisKind::Z => r.column(2) * self.axis_sign,
+            AxisKind::General => r * self.axis,
+        }
+    }
+
+    /// The motion subspace seen from another frame, `oX_i S_i` when `o_m_i = oMi`:
+    /// `[p × R a; R a]` (revolute) or `[R a; 0]` (prismatic) — the joint's column of the
+    /// WORLD Jacobian.
+    #[inline]
+    pub(crate) fn motion_subspace_in(&self, o_m_i: &SE3<T>) -> Motion<T> {
+        let a = self.axis_in(o_m_i);
+        match self.kind {
+            JointKind::Revolute => Motion::new(o_m_i.translation.cross(&a), a),
+            JointKind::Prismatic => Motion::new(a, Vector3::zeros()),
+        }
+    }
+
+    /// `S_iᵀ f`: the joint torque (or force) of a wrench in the joint frame — one entry of
+    /// `f` for a coordinate axis.
+    #[inline]
+    pub(crate) fn project_force(&self, f: &Force<T>) -> T {
+        let v = match self.kind {
+            JointKind::Revolute => &f.angular,
+            JointKind::Prismatic => &f.linear,
+        };
+        match self.axis_kind {
+            AxisKind::X => v.x * self.axis_sign,
+            AxisKind::Y => v.y * self.axis_sign,
+            AxisKind::Z => v.z * self.axis_sign,
+            AxisKind::General => v.dot(&self.axis),
         }
     }
 
