@@ -11,18 +11,20 @@
 //! for i = 1..n:  a' = X_i⁻¹ a_{i-1} + c_i;  q̈_i = (u_i - U_iᵀ a') / D_i;  a_i = a' + S_i q̈_i
 //! ```
 //! `M⁻¹`: the ABA-based algorithm of Carpentier (2018), as Pinocchio's `computeMinverse`,
-//! with `J_i = oX_i S_i`, `U_i^o = oX_i* U_i` in base axes, so that a serial chain needs one
-//! 6 × n buffer per pass (`F` forces, `P` accelerations):
+//! in WORLD (base axes, base origin) with `J_i = oX_i S_i`, so that the articulated
+//! inertias of a serial chain add without a transform and one 6 × n buffer per pass
+//! suffices (`F` forces, `P` accelerations):
 //! ```text
-//! for i = n..1:  IA_i, U_i, D_i as in ABA's backward pass (the same step)
+//! IA = 0
+//! for i = n..1:  IA += oX_i* I_i oX_iᵀ;  U_i = IA J_i;  D_i = J_iᵀ U_i (+ armature)
 //!                M⁻¹[i, i] = D_i⁻¹
 //!                M⁻¹[i, j] = -D_i⁻¹ J_iᵀ F[:, j]          for j > i
-//!                F[:, j] += U_i^o M⁻¹[i, j]                for j ≥ i
-//! for i = 1..n:  M⁻¹[i, j] -= D_i⁻¹ U_i^oᵀ P[:, j]         for j ≥ i  (i > 1)
+//!                F[:, j] += U_i M⁻¹[i, j]                  for j ≥ i
+//!                IA −= U_i U_iᵀ / D_i                      (what joint i's parent carries)
+//! for i = 1..n:  M⁻¹[i, j] -= D_i⁻¹ U_iᵀ P[:, j]          for j ≥ i  (i > 1)
 //!                P[:, j] += J_i M⁻¹[i, j]                   for j ≥ i
 //! M⁻¹[j, i] = M⁻¹[i, j]
 //! ```
-//! Both share [`articulated_step`], the backward step `U_i, D_i, IA_{i-1}`.
 
 use super::external::{gather_external, ExternalWrench};
 use super::jacobian::{column, set_column, world_columns};
@@ -31,7 +33,7 @@ use crate::error::{check_state, check_vector, Error, Result};
 use crate::model::joint::Joint;
 use crate::model::Model;
 use crate::spatial::{force::Force, motion::Motion, se3::SE3};
-use crate::storage::{JacobianBuf, MatrixBuf, Storage, VectorBuf};
+use crate::storage::{JacobianBuf, Storage, VectorBuf};
 use crate::workspace::{AbaData, KinematicsData, Workspace};
 use crate::Real;
 use nalgebra::Matrix6;
@@ -195,7 +197,12 @@ fn check_forward_inputs<T: Real, S: Storage>(
 }
 
 /// `M(q)⁻¹` by the ABA-based algorithm (no CRBA, no factorization): full and symmetric.
-/// Writes `ws.minv.minv` (and the articulated inertias `ws.aba`) and returns it.
+/// Writes `ws.minv.minv` (and `D_i` in `ws.aba.d`, the WORLD Jacobian in `ws.jac`) and
+/// returns it.
+///
+/// The articulated inertias are accumulated in WORLD (base axes, base origin), as
+/// Pinocchio 3 does: there `U_i = IA_i J_i`, `D_i = J_iᵀ U_i`, and a child's `IA − U Uᵀ / D`
+/// is added to its parent's without any transform.
 #[doc(alias = "computeMinverse")]
 pub fn minv<'w, T: Real, S: Storage>(
     model: &Model<T, S>,
@@ -210,37 +217,48 @@ pub fn minv<'w, T: Real, S: Storage>(
     let joints = model.joints();
     out.f_cols.view_mut().fill(T::zero());
     out.p_cols.view_mut().fill(T::zero());
-    out.minv.view_mut().fill(T::zero());
     let (j, f, p, m) = (
         &jac.world_jacobian,
         &mut out.f_cols,
         &mut out.p_cols,
         &mut out.minv,
     );
-    for i in 1..=n {
-        aba.ia[i] = joints[i - 1].inertia.matrix();
-    }
+    // the articulated inertia of the subtree of joint i, WORLD
+    let mut ia = Matrix6::zeros();
     for i in (1..=n).rev() {
         let k = i - 1;
-        articulated_step(&joints[k], &kin.li_m_i[i], aba, i)?;
-        let d_inv = T::one() / aba.d[k];
-        let u_world = kin.o_m_i[i].act_force(&aba.u_force[i]);
-        set_column(
-            &mut out.u_world,
-            k,
-            &Motion::new(u_world.linear, u_world.angular),
-        );
+        let joint = &joints[k];
+        joint
+            .inertia
+            .at_origin_of(&kin.o_m_i[i])
+            .add_to_matrix(&mut ia);
+        let jk = column(j, k);
+        let u = ia * jk.to_vector();
+        let d = jk.dot(&Force::from_vector(&u)) + joint.armature;
+        if !d.is_finite() || d <= T::zero() {
+            return Err(Error::Singular(NO_INERTIA));
+        }
+        aba.d[k] = d;
+        let d_inv = T::one() / d;
+        let u_world = Motion::from_vector(&u);
+        set_column(&mut out.u_world, k, &u_world);
         m[(k, k)] = d_inv;
         // M⁻¹[k, j] = -D⁻¹ J_kᵀ F[:, j] for the joints j after k
-        let jk = column(j, k);
         for c in i..n {
             let fc = column(f, c);
             m[(k, c)] = -d_inv * (jk.linear.dot(&fc.linear) + jk.angular.dot(&fc.angular));
         }
         // F[:, j] += U_k M⁻¹[k, j] for j ≥ k
         for c in k..n {
-            let fc = column(f, c) + Motion::new(u_world.linear, u_world.angular).scale(m[(k, c)]);
+            let fc = column(f, c) + u_world.scale(m[(k, c)]);
             set_column(f, c, &fc);
+        }
+        // IA_{i-1} = I_{i-1} + IA_i − U_i U_iᵀ / D_i
+        for c in 0..6 {
+            let uc = u[c] * d_inv;
+            for r in 0..6 {
+                ia[(r, c)] -= u[r] * uc;
+            }
         }
     }
     for i in 1..=n {

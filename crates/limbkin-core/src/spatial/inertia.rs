@@ -107,10 +107,12 @@ impl<T: Real> Inertia<T> {
         let mut rotational = rotate_symmetric(&a_m_b.rotation, &self.rotational);
         let hc = h.dot(&c);
         for col in 0..3 {
-            for row in 0..3 {
-                rotational[(row, col)] -= h[row] * c[col];
+            for row in 0..col {
+                let x = rotational[(row, col)] - h[row] * c[col];
+                rotational[(row, col)] = x;
+                rotational[(col, row)] = x;
             }
-            rotational[(col, col)] += hc;
+            rotational[(col, col)] += hc - h[col] * c[col];
         }
         OriginInertia {
             mass: self.mass,
@@ -225,6 +227,35 @@ impl<T: Real> OriginInertia<T> {
         Force {
             linear: m.linear * self.mass - self.first_moment.cross(&m.angular),
             angular: self.rotational * m.angular + self.first_moment.cross(&m.linear),
+        }
+    }
+}
+
+impl<T: Real> OriginInertia<T> {
+    /// Adds the 6×6 matrix `[[m E, −[h]×], [[h]×, I_o]]` to `m`.
+    #[inline]
+    pub fn add_to_matrix(&self, m: &mut Matrix6<T>) {
+        let h = &self.first_moment;
+        for k in 0..3 {
+            m[(k, k)] += self.mass;
+        }
+        // −[h]× upper right, [h]× lower left
+        m[(1, 3)] -= h.z;
+        m[(2, 3)] += h.y;
+        m[(0, 4)] += h.z;
+        m[(2, 4)] -= h.x;
+        m[(0, 5)] -= h.y;
+        m[(1, 5)] += h.x;
+        m[(4, 0)] += h.z;
+        m[(5, 0)] -= h.y;
+        m[(3, 1)] -= h.z;
+        m[(5, 1)] += h.x;
+        m[(3, 2)] += h.y;
+        m[(4, 2)] -= h.x;
+        for c in 0..3 {
+            for r in 0..3 {
+                m[(3 + r, 3 + c)] += self.rotational[(r, c)];
+            }
         }
     }
 }
