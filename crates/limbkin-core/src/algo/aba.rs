@@ -44,7 +44,9 @@ const NO_INERTIA: &str =
 
 /// The articulated backward step at joint `i` (Featherstone 2008, Table 7.1):
 /// `U_i = IA_i S_i`, `D_i = S_iᵀ U_i (+ armature)` into `aba.u_force[i]`, `aba.d[i-1]`, and,
-/// for `i > 1`, `IA_{i-1} += X_i* Ia X_i*ᵀ` with `Ia = IA_i − U_i U_iᵀ / D_i`, returned.
+/// for `i > 1`, `IA_{i-1} += X_i* Ia X_i*ᵀ` with `Ia = IA_i − U_i U_iᵀ / D_i`, returned. `U_i` is a column
+/// of `IA_i` and `D_i` one of its entries for a coordinate axis; the congruence goes by
+/// 3×3 blocks ([`SE3::act_symmetric_inertia`]).
 #[inline]
 pub(crate) fn articulated_step<T: Real, S: Storage>(
     joint: &Joint<T>,
@@ -52,9 +54,8 @@ pub(crate) fn articulated_step<T: Real, S: Storage>(
     aba: &mut AbaData<T, S>,
     i: usize,
 ) -> Result<Option<Matrix6<T>>> {
-    let s = joint.motion_subspace().to_vector();
-    let u = aba.ia[i] * s;
-    let d = s.dot(&u) + joint.armature;
+    let u = joint.inertia_times_subspace(&aba.ia[i]);
+    let d = joint.project_force(&Force::from_vector(&u)) + joint.armature;
     if !d.is_finite() || d <= T::zero() {
         return Err(Error::Singular(NO_INERTIA));
     }
@@ -63,9 +64,9 @@ pub(crate) fn articulated_step<T: Real, S: Storage>(
     if i == 1 {
         return Ok(None);
     }
-    let ia = aba.ia[i] - u * u.transpose() / d;
-    let x = li_m_i.force_action_matrix();
-    aba.ia[i - 1] += x * ia * x.transpose();
+    let u_over_d = u / d;
+    let ia = aba.ia[i] - u * u_over_d.transpose();
+    aba.ia[i - 1] += li_m_i.act_symmetric_inertia(&ia);
     Ok(Some(ia))
 }
 

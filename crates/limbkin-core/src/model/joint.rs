@@ -6,7 +6,7 @@ use crate::spatial::{
     force::Force, inertia::Inertia, motion::Motion, rotation::rodrigues, se3::SE3,
 };
 use crate::Real;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// What a movable joint does. Fixed joints never reach the model: their transforms
 /// are folded into the next joint's placement and their links become frames.
@@ -161,6 +161,24 @@ impl<T: Real> Joint<T> {
             AxisKind::Z => v.z * self.axis_sign,
             AxisKind::General => v.dot(&self.axis),
         }
+    }
+
+    /// `I S_i` for a 6×6 inertia `I` in the joint frame: one column of `I` (signed) for a
+    /// coordinate axis.
+    #[inline]
+    pub(crate) fn inertia_times_subspace(&self, i6: &Matrix6<T>) -> Vector6<T> {
+        let offset = match self.kind {
+            JointKind::Revolute => 3,
+            JointKind::Prismatic => 0,
+        };
+        let k = offset
+            + match self.axis_kind {
+                AxisKind::X => 0,
+                AxisKind::Y => 1,
+                AxisKind::Z => 2,
+                AxisKind::General => return i6 * self.motion_subspace().to_vector(),
+            };
+        Vector6::from_fn(|r, _| i6[(r, k)] * self.axis_sign)
     }
 
     /// `li_m_i(q) = placement · X_J(q)`, with one `sin_cos` for a revolute joint.

@@ -1,6 +1,11 @@
 //! Spatial inertia of a rigid body: mass, centre of mass and rotational inertia.
 
-use crate::spatial::{force::Force, motion::Motion, rotation::skew, se3::SE3};
+use crate::spatial::{
+    force::Force,
+    motion::Motion,
+    rotation::{rotate_symmetric, skew},
+    se3::SE3,
+};
 use crate::Real;
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
@@ -176,23 +181,6 @@ impl<T: Real> core::ops::AddAssign for Inertia<T> {
     fn add_assign(&mut self, o: Self) {
         *self = *self + o;
     }
-}
-
-/// `R S Rᵀ` for a symmetric `S`: the upper triangle from `A = R S`, then mirrored, so the
-/// result is exactly symmetric.
-#[inline]
-fn rotate_symmetric<T: Real>(r: &Matrix3<T>, s: &Matrix3<T>) -> Matrix3<T> {
-    let a = r * s;
-    let mut out = Matrix3::zeros();
-    for col in 0..3 {
-        for row in 0..=col {
-            let x =
-                a[(row, 0)] * r[(col, 0)] + a[(row, 1)] * r[(col, 1)] + a[(row, 2)] * r[(col, 2)];
-            out[(row, col)] = x;
-            out[(col, row)] = x;
-        }
-    }
-    out
 }
 
 /// A spatial inertia by its moments about the origin of the frame it is expressed in:

@@ -18,6 +18,23 @@ pub fn skew<T: Real>(v: &Vector3<T>) -> Matrix3<T> {
     Matrix3::new(z, -v.z, v.y, v.z, z, -v.x, -v.y, v.x, z)
 }
 
+/// `R S Rᵀ` for a symmetric `S`: the upper triangle from `A = R S`, then mirrored, so the
+/// result is exactly symmetric.
+#[inline]
+pub(crate) fn rotate_symmetric<T: Real>(r: &Matrix3<T>, s: &Matrix3<T>) -> Matrix3<T> {
+    let a = r * s;
+    let mut out = Matrix3::zeros();
+    for col in 0..3 {
+        for row in 0..=col {
+            let x =
+                a[(row, 0)] * r[(col, 0)] + a[(row, 1)] * r[(col, 1)] + a[(row, 2)] * r[(col, 2)];
+            out[(row, col)] = x;
+            out[(col, row)] = x;
+        }
+    }
+    out
+}
+
 /// The rotation about `x` by `angle`.
 pub fn rot_x<T: Real>(angle: T) -> Matrix3<T> {
     let (s, c) = angle.sin_cos();

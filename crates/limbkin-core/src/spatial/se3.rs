@@ -1,6 +1,10 @@
 //! Rigid transforms `aMb = (R, p)`: the pose of frame `b` in frame `a`.
 
-use crate::spatial::{force::Force, motion::Motion};
+use crate::spatial::{
+    force::Force,
+    motion::Motion,
+    rotation::{rotate_symmetric, skew},
+};
 use crate::Real;
 use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3};
 
@@ -210,6 +214,43 @@ impl<T: Real> SE3<T> {
         x.fixed_view_mut::<3, 3>(3, 0).copy_from(&px_r);
         x.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.rotation);
         x
+    }
+
+    /// The congruence `X* I Xᵀ*` of a symmetric 6×6 (articulated) inertia `I` given in `b`,
+    /// which expresses it in `a` — by blocks instead of two 6×6 products. With
+    /// `I = [[A, B], [Bᵀ, C]]`, `A' = R A Rᵀ`, `B' = R B Rᵀ`, `C' = R C Rᵀ` and `P = [p]×`:
+    /// ```text
+    /// X* I X*ᵀ = [[A', B' − A'P], [(B' − A'P)ᵀ, C' + P B' + (P B')ᵀ − P A' P]]
+    /// ```
+    /// (`X* = [[R, 0], [P R, R]]`, the [`force_action_matrix`](Self::force_action_matrix)).
+    /// The result is exactly symmetric.
+    #[inline]
+    pub(crate) fn act_symmetric_inertia(&self, i6: &Matrix6<T>) -> Matrix6<T> {
+        let r = &self.rotation;
+        // (element copies: a view's `into_owned` goes through a generic iterator)
+        let block = |r0: usize, c0: usize| Matrix3::from_fn(|r, c| i6[(r0 + r, c0 + c)]);
+        let (a, b, c) = (block(0, 0), block(0, 3), block(3, 3));
+        let a1 = rotate_symmetric(r, &a);
+        let b1 = r * b * r.transpose();
+        let c1 = rotate_symmetric(r, &c);
+        let p = skew(&self.translation);
+        let upper_right = b1 - a1 * p;
+        let pb = p * b1;
+        let pap = p * a1 * p;
+        let mut out = Matrix6::zeros();
+        for col in 0..3 {
+            for row in 0..3 {
+                out[(row, col)] = a1[(row, col)];
+                out[(row, 3 + col)] = upper_right[(row, col)];
+                out[(3 + col, row)] = upper_right[(row, col)];
+            }
+            for row in 0..=col {
+                let x = c1[(row, col)] + pb[(row, col)] + pb[(col, row)] - pap[(row, col)];
+                out[(3 + row, 3 + col)] = x;
+                out[(3 + col, 3 + row)] = x;
+            }
+        }
+        out
     }
 
     /// True when every entry is finite.
