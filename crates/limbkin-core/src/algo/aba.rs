@@ -89,9 +89,9 @@ pub(crate) fn aba_unchecked<T: Real, S: Storage>(
     kin.v[0] = Motion::zero();
     for i in 1..=n {
         let joint = &joints[i - 1];
-        let vj = joint.motion_subspace().scale(qd[i - 1]);
-        let v = kin.li_m_i[i].act_inv_motion(&kin.v[i - 1]) + vj;
-        aba.c[i] = v.cross_motion(&vj);
+        let mut v = kin.li_m_i[i].act_inv_motion(&kin.v[i - 1]);
+        joint.add_subspace(&mut v, qd[i - 1]);
+        aba.c[i] = joint.cross_subspace(&v, qd[i - 1]);
         aba.ia[i] = joint.inertia.matrix();
         aba.pa[i] = v.cross_force(&joint.inertia.mul_motion(&v)) - aba.f_ext[i];
         kin.v[i] = v;
@@ -101,7 +101,7 @@ pub(crate) fn aba_unchecked<T: Real, S: Storage>(
         let ia = articulated_step(joint, &kin.li_m_i[i], aba, i)?;
         let (d, u_vec) = (aba.d[i - 1], aba.u_force[i].to_vector());
         let tau_i = tau[i - 1] + tau_offset.map_or(T::zero(), |o| o[i - 1]);
-        let u = tau_i - joint.motion_subspace().dot(&aba.pa[i]);
+        let u = tau_i - joint.project_force(&aba.pa[i]);
         aba.u[i - 1] = u;
         if let Some(ia) = ia {
             let pa = aba.pa[i].to_vector() + ia * aba.c[i].to_vector() + u_vec * (u / d);
@@ -111,10 +111,11 @@ pub(crate) fn aba_unchecked<T: Real, S: Storage>(
     }
     kin.a[0] = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
     for i in 1..=n {
-        let a = kin.li_m_i[i].act_inv_motion(&kin.a[i - 1]) + aba.c[i];
+        let mut a = kin.li_m_i[i].act_inv_motion(&kin.a[i - 1]) + aba.c[i];
         let qdd = (aba.u[i - 1] - a.dot(&aba.u_force[i])) / aba.d[i - 1];
         aba.qdd[i - 1] = qdd;
-        kin.a[i] = a + joints[i - 1].motion_subspace().scale(qdd);
+        joints[i - 1].add_subspace(&mut a, qdd);
+        kin.a[i] = a;
     }
     Ok(())
 }

@@ -48,16 +48,14 @@ pub(crate) fn rnea_unchecked<T: Real, S: Storage>(
     for (k, joint) in model.joints().iter().enumerate() {
         let i = k + 1;
         let x = &kin.li_m_i[i];
-        let s = joint.motion_subspace();
         let mut v = x.act_inv_motion(&kin.v[i - 1]);
         let mut a = x.act_inv_motion(&kin.a[i - 1]);
         if let Some(qd) = qd {
-            let vj = s.scale(qd[k]);
-            v += vj;
-            a += v.cross_motion(&vj);
+            joint.add_subspace(&mut v, qd[k]);
+            a += joint.cross_subspace(&v, qd[k]);
         }
         if let Some(qdd) = qdd {
-            a += s.scale(qdd[k]);
+            joint.add_subspace(&mut a, qdd[k]);
         }
         let inertia = &joint.inertia;
         ws.f[i] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v)) - ws.f_ext[i];

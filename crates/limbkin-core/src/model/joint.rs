@@ -163,6 +163,42 @@ impl<T: Real> Joint<T> {
         }
     }
 
+    /// `m + S_i x`: one entry of `m` changes for a coordinate axis.
+    #[inline]
+    pub(crate) fn add_subspace(&self, m: &mut Motion<T>, x: T) {
+        let v = match self.kind {
+            JointKind::Revolute => &mut m.angular,
+            JointKind::Prismatic => &mut m.linear,
+        };
+        let x = x * self.axis_sign;
+        match self.axis_kind {
+            AxisKind::X => v.x += x,
+            AxisKind::Y => v.y += x,
+            AxisKind::Z => v.z += x,
+            AxisKind::General => *v += self.axis * x,
+        }
+    }
+
+    /// The motion cross product `m × (S_i x)`: `[v × a x + 0; ω × a x]` (revolute,
+    /// `S = [0; a]`: `[v × a x; ω × a x]`; prismatic, `S = [a; 0]`: `[ω × a x; 0]`), where a
+    /// cross product with a coordinate axis is a permutation of entries.
+    #[inline]
+    pub(crate) fn cross_subspace(&self, m: &Motion<T>, x: T) -> Motion<T> {
+        let x = x * self.axis_sign;
+        let cross_axis = |u: &Vector3<T>| -> Vector3<T> {
+            match self.axis_kind {
+                AxisKind::X => Vector3::new(T::zero(), u.z * x, -u.y * x),
+                AxisKind::Y => Vector3::new(-u.z * x, T::zero(), u.x * x),
+                AxisKind::Z => Vector3::new(u.y * x, -u.x * x, T::zero()),
+                AxisKind::General => u.cross(&self.axis) * x,
+            }
+        };
+        match self.kind {
+            JointKind::Revolute => Motion::new(cross_axis(&m.linear), cross_axis(&m.angular)),
+            JointKind::Prismatic => Motion::new(cross_axis(&m.angular), Vector3::zeros()),
+        }
+    }
+
     /// `I S_i` for a 6×6 inertia `I` in the joint frame: one column of `I` (signed) for a
     /// coordinate axis.
     #[inline]
