@@ -33,10 +33,10 @@ use crate::error::{check_state, check_vector, Error, Result};
 use crate::model::joint::Joint;
 use crate::model::Model;
 use crate::spatial::{force::Force, motion::Motion, se3::SE3};
-use crate::storage::{JacobianBuf, Storage, VectorBuf};
+use crate::storage::{Storage, VectorBuf};
 use crate::workspace::{AbaData, KinematicsData, Workspace};
 use crate::Real;
-use nalgebra::Matrix6;
+use nalgebra::{Matrix6, Vector6};
 
 /// The error when a joint moves nothing with mass or inertia (and has no armature).
 const NO_INERTIA: &str =
@@ -217,8 +217,6 @@ pub fn minv<'w, T: Real, S: Storage>(
     forward_kinematics_unchecked(model, kin, q);
     world_columns(model, kin, jac, n);
     let joints = model.joints();
-    out.f_cols.view_mut().fill(T::zero());
-    out.p_cols.view_mut().fill(T::zero());
     let (j, f, p, m) = (
         &jac.world_jacobian,
         &mut out.f_cols,
@@ -235,7 +233,8 @@ pub fn minv<'w, T: Real, S: Storage>(
             .at_origin_of(&kin.o_m_i[i])
             .add_to_matrix(&mut ia);
         let jk = column(j, k);
-        let u = ia * jk.to_vector();
+        let jk6 = jk.to_vector();
+        let u = Vector6::from_fn(|r, _| (0..6).fold(T::zero(), |acc, c| acc + ia[(r, c)] * jk6[c]));
         let d = jk.dot(&Force::from_vector(&u)) + joint.armature;
         if !d.is_finite() || d <= T::zero() {
             return Err(Error::Singular(NO_INERTIA));
@@ -250,8 +249,9 @@ pub fn minv<'w, T: Real, S: Storage>(
             let fc = column(f, c);
             m[(k, c)] = -d_inv * (jk.linear.dot(&fc.linear) + jk.angular.dot(&fc.angular));
         }
-        // F[:, j] += U_k M⁻¹[k, j] for j ≥ k
-        for c in k..n {
+        // F[:, j] += U_k M⁻¹[k, j] for j ≥ k (column k is first written here)
+        set_column(f, k, &u_world.scale(d_inv));
+        for c in i..n {
             let fc = column(f, c) + u_world.scale(m[(k, c)]);
             set_column(f, c, &fc);
         }
@@ -274,10 +274,11 @@ pub fn minv<'w, T: Real, S: Storage>(
                 m[(k, c)] -= d_inv * (uk.linear.dot(&pc.linear) + uk.angular.dot(&pc.angular));
             }
         }
-        // P[:, j] += J_k M⁻¹[k, j] for j ≥ k
+        // P[:, j] += J_k M⁻¹[k, j] for j ≥ k (every column is first written at k = 0)
         let jk = column(j, k);
         for c in k..n {
-            let pc = column(p, c) + jk.scale(m[(k, c)]);
+            let pc = jk.scale(m[(k, c)]);
+            let pc = if k == 0 { pc } else { column(p, c) + pc };
             set_column(p, c, &pc);
         }
     }
