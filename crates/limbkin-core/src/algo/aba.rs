@@ -11,18 +11,20 @@
 //! for i = 1..n:  a' = X_i⁻¹ a_{i-1} + c_i;  q̈_i = (u_i - U_iᵀ a') / D_i;  a_i = a' + S_i q̈_i
 //! ```
 //! `M⁻¹`: the ABA-based algorithm of Carpentier (2018), as Pinocchio's `computeMinverse`,
-//! with `J_i = oX_i S_i`, `U_i^o = oX_i* U_i` in base axes, so that a serial chain needs one
-//! 6 × n buffer per pass (`F` forces, `P` accelerations):
+//! in WORLD (base axes, base origin) with `J_i = oX_i S_i`, so that the articulated
+//! inertias of a serial chain add without a transform and one 6 × n buffer per pass
+//! suffices (`F` forces, `P` accelerations):
 //! ```text
-//! for i = n..1:  IA_i, U_i, D_i as in ABA's backward pass (the same step)
+//! IA = 0
+//! for i = n..1:  IA += oX_i* I_i oX_iᵀ;  U_i = IA J_i;  D_i = J_iᵀ U_i (+ armature)
 //!                M⁻¹[i, i] = D_i⁻¹
 //!                M⁻¹[i, j] = -D_i⁻¹ J_iᵀ F[:, j]          for j > i
-//!                F[:, j] += U_i^o M⁻¹[i, j]                for j ≥ i
-//! for i = 1..n:  M⁻¹[i, j] -= D_i⁻¹ U_i^oᵀ P[:, j]         for j ≥ i  (i > 1)
+//!                F[:, j] += U_i M⁻¹[i, j]                  for j ≥ i
+//!                IA −= U_i U_iᵀ / D_i                      (what joint i's parent carries)
+//! for i = 1..n:  M⁻¹[i, j] -= D_i⁻¹ U_iᵀ P[:, j]          for j ≥ i  (i > 1)
 //!                P[:, j] += J_i M⁻¹[i, j]                   for j ≥ i
 //! M⁻¹[j, i] = M⁻¹[i, j]
 //! ```
-//! Both share [`articulated_step`], the backward step `U_i, D_i, IA_{i-1}`.
 
 use super::external::{gather_external, ExternalWrench};
 use super::jacobian::{column, set_column, world_columns};
@@ -31,10 +33,10 @@ use crate::error::{check_state, check_vector, Error, Result};
 use crate::model::joint::Joint;
 use crate::model::Model;
 use crate::spatial::{force::Force, motion::Motion, se3::SE3};
-use crate::storage::{JacobianBuf, MatrixBuf, Storage, VectorBuf};
+use crate::storage::{Storage, VectorBuf};
 use crate::workspace::{AbaData, KinematicsData, Workspace};
 use crate::Real;
-use nalgebra::Matrix6;
+use nalgebra::{Matrix6, Vector6};
 
 /// The error when a joint moves nothing with mass or inertia (and has no armature).
 const NO_INERTIA: &str =
@@ -42,7 +44,9 @@ const NO_INERTIA: &str =
 
 /// The articulated backward step at joint `i` (Featherstone 2008, Table 7.1):
 /// `U_i = IA_i S_i`, `D_i = S_iᵀ U_i (+ armature)` into `aba.u_force[i]`, `aba.d[i-1]`, and,
-/// for `i > 1`, `IA_{i-1} += X_i* Ia X_i*ᵀ` with `Ia = IA_i − U_i U_iᵀ / D_i`, returned.
+/// for `i > 1`, `IA_{i-1} += X_i* Ia X_i*ᵀ` with `Ia = IA_i − U_i U_iᵀ / D_i`, returned. `U_i` is a column
+/// of `IA_i` and `D_i` one of its entries for a coordinate axis; the congruence goes by
+/// 3×3 blocks ([`SE3::act_symmetric_inertia`]).
 #[inline]
 pub(crate) fn articulated_step<T: Real, S: Storage>(
     joint: &Joint<T>,
@@ -50,9 +54,8 @@ pub(crate) fn articulated_step<T: Real, S: Storage>(
     aba: &mut AbaData<T, S>,
     i: usize,
 ) -> Result<Option<Matrix6<T>>> {
-    let s = joint.motion_subspace().to_vector();
-    let u = aba.ia[i] * s;
-    let d = s.dot(&u) + joint.armature;
+    let u = joint.inertia_times_subspace(&aba.ia[i]);
+    let d = joint.project_force(&Force::from_vector(&u)) + joint.armature;
     if !d.is_finite() || d <= T::zero() {
         return Err(Error::Singular(NO_INERTIA));
     }
@@ -61,9 +64,9 @@ pub(crate) fn articulated_step<T: Real, S: Storage>(
     if i == 1 {
         return Ok(None);
     }
-    let ia = aba.ia[i] - u * u.transpose() / d;
-    let x = li_m_i.force_action_matrix();
-    aba.ia[i - 1] += x * ia * x.transpose();
+    let u_over_d = u / d;
+    let ia = aba.ia[i] - u * u_over_d.transpose();
+    aba.ia[i - 1] += li_m_i.act_symmetric_inertia(&ia);
     Ok(Some(ia))
 }
 
@@ -86,9 +89,9 @@ pub(crate) fn aba_unchecked<T: Real, S: Storage>(
     kin.v[0] = Motion::zero();
     for i in 1..=n {
         let joint = &joints[i - 1];
-        let vj = joint.motion_subspace().scale(qd[i - 1]);
-        let v = kin.li_m_i[i].act_inv_motion(&kin.v[i - 1]) + vj;
-        aba.c[i] = v.cross_motion(&vj);
+        let mut v = kin.li_m_i[i].act_inv_motion(&kin.v[i - 1]);
+        joint.add_subspace(&mut v, qd[i - 1]);
+        aba.c[i] = joint.cross_subspace(&v, qd[i - 1]);
         aba.ia[i] = joint.inertia.matrix();
         aba.pa[i] = v.cross_force(&joint.inertia.mul_motion(&v)) - aba.f_ext[i];
         kin.v[i] = v;
@@ -98,7 +101,7 @@ pub(crate) fn aba_unchecked<T: Real, S: Storage>(
         let ia = articulated_step(joint, &kin.li_m_i[i], aba, i)?;
         let (d, u_vec) = (aba.d[i - 1], aba.u_force[i].to_vector());
         let tau_i = tau[i - 1] + tau_offset.map_or(T::zero(), |o| o[i - 1]);
-        let u = tau_i - joint.motion_subspace().dot(&aba.pa[i]);
+        let u = tau_i - joint.project_force(&aba.pa[i]);
         aba.u[i - 1] = u;
         if let Some(ia) = ia {
             let pa = aba.pa[i].to_vector() + ia * aba.c[i].to_vector() + u_vec * (u / d);
@@ -108,10 +111,11 @@ pub(crate) fn aba_unchecked<T: Real, S: Storage>(
     }
     kin.a[0] = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
     for i in 1..=n {
-        let a = kin.li_m_i[i].act_inv_motion(&kin.a[i - 1]) + aba.c[i];
+        let mut a = kin.li_m_i[i].act_inv_motion(&kin.a[i - 1]) + aba.c[i];
         let qdd = (aba.u[i - 1] - a.dot(&aba.u_force[i])) / aba.d[i - 1];
         aba.qdd[i - 1] = qdd;
-        kin.a[i] = a + joints[i - 1].motion_subspace().scale(qdd);
+        joints[i - 1].add_subspace(&mut a, qdd);
+        kin.a[i] = a;
     }
     Ok(())
 }
@@ -195,7 +199,12 @@ fn check_forward_inputs<T: Real, S: Storage>(
 }
 
 /// `M(q)⁻¹` by the ABA-based algorithm (no CRBA, no factorization): full and symmetric.
-/// Writes `ws.minv.minv` (and the articulated inertias `ws.aba`) and returns it.
+/// Writes `ws.minv.minv` (and `D_i` in `ws.aba.d`, the WORLD Jacobian in `ws.jac`) and
+/// returns it.
+///
+/// The articulated inertias are accumulated in WORLD (base axes, base origin), as
+/// Pinocchio 3 does: there `U_i = IA_i J_i`, `D_i = J_iᵀ U_i`, and a child's `IA − U Uᵀ / D`
+/// is added to its parent's without any transform.
 #[doc(alias = "computeMinverse")]
 pub fn minv<'w, T: Real, S: Storage>(
     model: &Model<T, S>,
@@ -208,39 +217,50 @@ pub fn minv<'w, T: Real, S: Storage>(
     forward_kinematics_unchecked(model, kin, q);
     world_columns(model, kin, jac, n);
     let joints = model.joints();
-    out.f_cols.view_mut().fill(T::zero());
-    out.p_cols.view_mut().fill(T::zero());
-    out.minv.view_mut().fill(T::zero());
     let (j, f, p, m) = (
         &jac.world_jacobian,
         &mut out.f_cols,
         &mut out.p_cols,
         &mut out.minv,
     );
-    for i in 1..=n {
-        aba.ia[i] = joints[i - 1].inertia.matrix();
-    }
+    // the articulated inertia of the subtree of joint i, WORLD
+    let mut ia = Matrix6::zeros();
     for i in (1..=n).rev() {
         let k = i - 1;
-        articulated_step(&joints[k], &kin.li_m_i[i], aba, i)?;
-        let d_inv = T::one() / aba.d[k];
-        let u_world = kin.o_m_i[i].act_force(&aba.u_force[i]);
-        set_column(
-            &mut out.u_world,
-            k,
-            &Motion::new(u_world.linear, u_world.angular),
-        );
+        let joint = &joints[k];
+        joint
+            .inertia
+            .at_origin_of(&kin.o_m_i[i])
+            .add_to_matrix(&mut ia);
+        let jk = column(j, k);
+        let jk6 = jk.to_vector();
+        let u = Vector6::from_fn(|r, _| (0..6).fold(T::zero(), |acc, c| acc + ia[(r, c)] * jk6[c]));
+        let d = jk.dot(&Force::from_vector(&u)) + joint.armature;
+        if !d.is_finite() || d <= T::zero() {
+            return Err(Error::Singular(NO_INERTIA));
+        }
+        aba.d[k] = d;
+        let d_inv = T::one() / d;
+        let u_world = Motion::from_vector(&u);
+        set_column(&mut out.u_world, k, &u_world);
         m[(k, k)] = d_inv;
         // M⁻¹[k, j] = -D⁻¹ J_kᵀ F[:, j] for the joints j after k
-        let jk = column(j, k);
         for c in i..n {
             let fc = column(f, c);
             m[(k, c)] = -d_inv * (jk.linear.dot(&fc.linear) + jk.angular.dot(&fc.angular));
         }
-        // F[:, j] += U_k M⁻¹[k, j] for j ≥ k
-        for c in k..n {
-            let fc = column(f, c) + Motion::new(u_world.linear, u_world.angular).scale(m[(k, c)]);
+        // F[:, j] += U_k M⁻¹[k, j] for j ≥ k (column k is first written here)
+        set_column(f, k, &u_world.scale(d_inv));
+        for c in i..n {
+            let fc = column(f, c) + u_world.scale(m[(k, c)]);
             set_column(f, c, &fc);
+        }
+        // IA_{i-1} = I_{i-1} + IA_i − U_i U_iᵀ / D_i
+        for c in 0..6 {
+            let uc = u[c] * d_inv;
+            for r in 0..6 {
+                ia[(r, c)] -= u[r] * uc;
+            }
         }
     }
     for i in 1..=n {
@@ -254,10 +274,11 @@ pub fn minv<'w, T: Real, S: Storage>(
                 m[(k, c)] -= d_inv * (uk.linear.dot(&pc.linear) + uk.angular.dot(&pc.angular));
             }
         }
-        // P[:, j] += J_k M⁻¹[k, j] for j ≥ k
+        // P[:, j] += J_k M⁻¹[k, j] for j ≥ k (every column is first written at k = 0)
         let jk = column(j, k);
         for c in k..n {
-            let pc = column(p, c) + jk.scale(m[(k, c)]);
+            let pc = jk.scale(m[(k, c)]);
+            let pc = if k == 0 { pc } else { column(p, c) + pc };
             set_column(p, c, &pc);
         }
     }

@@ -6,7 +6,7 @@ use crate::spatial::{
     force::Force, inertia::Inertia, motion::Motion, rotation::rodrigues, se3::SE3,
 };
 use crate::Real;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// What a movable joint does. Fixed joints never reach the model: their transforms
 /// are folded into the next joint's placement and their links become frames.
@@ -161,6 +161,60 @@ impl<T: Real> Joint<T> {
             AxisKind::Z => v.z * self.axis_sign,
             AxisKind::General => v.dot(&self.axis),
         }
+    }
+
+    /// `m + S_i x`: one entry of `m` changes for a coordinate axis.
+    #[inline]
+    pub(crate) fn add_subspace(&self, m: &mut Motion<T>, x: T) {
+        let v = match self.kind {
+            JointKind::Revolute => &mut m.angular,
+            JointKind::Prismatic => &mut m.linear,
+        };
+        let x = x * self.axis_sign;
+        match self.axis_kind {
+            AxisKind::X => v.x += x,
+            AxisKind::Y => v.y += x,
+            AxisKind::Z => v.z += x,
+            AxisKind::General => *v += self.axis * x,
+        }
+    }
+
+    /// The motion cross product `m × (S_i x)`: `[v × a x + 0; ω × a x]` (revolute,
+    /// `S = [0; a]`: `[v × a x; ω × a x]`; prismatic, `S = [a; 0]`: `[ω × a x; 0]`), where a
+    /// cross product with a coordinate axis is a permutation of entries.
+    #[inline]
+    pub(crate) fn cross_subspace(&self, m: &Motion<T>, x: T) -> Motion<T> {
+        let x = x * self.axis_sign;
+        let cross_axis = |u: &Vector3<T>| -> Vector3<T> {
+            match self.axis_kind {
+                AxisKind::X => Vector3::new(T::zero(), u.z * x, -u.y * x),
+                AxisKind::Y => Vector3::new(-u.z * x, T::zero(), u.x * x),
+                AxisKind::Z => Vector3::new(u.y * x, -u.x * x, T::zero()),
+                AxisKind::General => u.cross(&self.axis) * x,
+            }
+        };
+        match self.kind {
+            JointKind::Revolute => Motion::new(cross_axis(&m.linear), cross_axis(&m.angular)),
+            JointKind::Prismatic => Motion::new(cross_axis(&m.angular), Vector3::zeros()),
+        }
+    }
+
+    /// `I S_i` for a 6×6 inertia `I` in the joint frame: one column of `I` (signed) for a
+    /// coordinate axis.
+    #[inline]
+    pub(crate) fn inertia_times_subspace(&self, i6: &Matrix6<T>) -> Vector6<T> {
+        let offset = match self.kind {
+            JointKind::Revolute => 3,
+            JointKind::Prismatic => 0,
+        };
+        let k = offset
+            + match self.axis_kind {
+                AxisKind::X => 0,
+                AxisKind::Y => 1,
+                AxisKind::Z => 2,
+                AxisKind::General => return i6 * self.motion_subspace().to_vector(),
+            };
+        Vector6::from_fn(|r, _| i6[(r, k)] * self.axis_sign)
     }
 
     /// `li_m_i(q) = placement · X_J(q)`, with one `sin_cos` for a revolute joint.
