@@ -32,11 +32,11 @@ use super::kinematics::forward_kinematics_unchecked;
 use crate::error::{check_state, check_vector, Error, Result};
 use crate::model::joint::Joint;
 use crate::model::Model;
-use crate::spatial::{force::Force, motion::Motion, se3::SE3};
+use crate::spatial::{force::Force, inertia::mul_matrix6, motion::Motion, se3::SE3};
 use crate::storage::{Storage, VectorBuf};
 use crate::workspace::{AbaData, KinematicsData, Workspace};
 use crate::Real;
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::Matrix6;
 
 /// The error when a joint moves nothing with mass or inertia (and has no armature).
 const NO_INERTIA: &str =
@@ -65,7 +65,12 @@ pub(crate) fn articulated_step<T: Real, S: Storage>(
         return Ok(None);
     }
     let u_over_d = u / d;
-    let ia = aba.ia[i] - u * u_over_d.transpose();
+    let mut ia = aba.ia[i];
+    for c in 0..6 {
+        for r in 0..6 {
+            ia[(r, c)] -= u[r] * u_over_d[c];
+        }
+    }
     aba.ia[i - 1] += li_m_i.act_symmetric_inertia(&ia);
     Ok(Some(ia))
 }
@@ -104,7 +109,8 @@ pub(crate) fn aba_unchecked<T: Real, S: Storage>(
         let u = tau_i - joint.project_force(&aba.pa[i]);
         aba.u[i - 1] = u;
         if let Some(ia) = ia {
-            let pa = aba.pa[i].to_vector() + ia * aba.c[i].to_vector() + u_vec * (u / d);
+            let pa =
+                aba.pa[i].to_vector() + mul_matrix6(&ia, &aba.c[i].to_vector()) + u_vec * (u / d);
             let pa_parent = kin.li_m_i[i].act_force(&Force::from_vector(&pa));
             aba.pa[i - 1] += pa_parent;
         }
@@ -234,7 +240,7 @@ pub fn minv<'w, T: Real, S: Storage>(
             .add_to_matrix(&mut ia);
         let jk = column(j, k);
         let jk6 = jk.to_vector();
-        let u = Vector6::from_fn(|r, _| (0..6).fold(T::zero(), |acc, c| acc + ia[(r, c)] * jk6[c]));
+        let u = mul_matrix6(&ia, &jk6);
         let d = jk.dot(&Force::from_vector(&u)) + joint.armature;
         if !d.is_finite() || d <= T::zero() {
             return Err(Error::Singular(NO_INERTIA));

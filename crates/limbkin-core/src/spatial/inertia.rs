@@ -7,7 +7,7 @@ use crate::spatial::{
     se3::SE3,
 };
 use crate::Real;
-use nalgebra::{Matrix3, Matrix6, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// The spatial inertia of a rigid body, stored as Pinocchio stores it:
 /// mass `m`, centre of mass `c` (in the frame the inertia is expressed in) and the
@@ -106,11 +106,23 @@ impl<T: Real> Inertia<T> {
     /// moments about `a`'s origin: `c_a = R c + p`, `I_o = R I_c Rᵀ + m [c_a]×ᵀ[c_a]×`.
     #[inline]
     pub(crate) fn at_origin_of(&self, a_m_b: &SE3<T>) -> OriginInertia<T> {
-        let c = a_m_b.transform_point(&self.com);
+        Self {
+            mass: self.mass,
+            com: a_m_b.transform_point(&self.com),
+            rotational: rotate_symmetric(&a_m_b.rotation, &self.rotational),
+        }
+        .at_origin()
+    }
+
+    /// The same inertia by its moments about the origin of its frame: `h = m c`,
+    /// `I_o = I_c + m [c]×ᵀ[c]×` (exactly symmetric).
+    #[inline]
+    pub(crate) fn at_origin(&self) -> OriginInertia<T> {
+        let c = &self.com;
         let h = c * self.mass;
         // m [c]×ᵀ[c]× = m (|c|² E − c cᵀ) = (h·c) E − h cᵀ
-        let mut rotational = rotate_symmetric(&a_m_b.rotation, &self.rotational);
-        let hc = h.dot(&c);
+        let mut rotational = self.rotational;
+        let hc = h.dot(c);
         for col in 0..3 {
             for row in 0..col {
                 let x = rotational[(row, col)] - h[row] * c[col];
@@ -132,17 +144,10 @@ impl<T: Real> Inertia<T> {
         self.rotational - s * s * self.mass
     }
 
-    /// The 6×6 matrix `[[m E, -m [c]×], [m [c]×, I_c - m [c]×[c]×]]`.
+    /// The 6×6 matrix `[[m E, -m [c]×], [m [c]×, I_c - m [c]×[c]×]]` (exactly symmetric).
     pub fn matrix(&self) -> Matrix6<T> {
-        let s = skew(&self.com);
         let mut out = Matrix6::zeros();
-        out.fixed_view_mut::<3, 3>(0, 0)
-            .copy_from(&(Matrix3::identity() * self.mass));
-        out.fixed_view_mut::<3, 3>(0, 3)
-            .copy_from(&(-s * self.mass));
-        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&(s * self.mass));
-        out.fixed_view_mut::<3, 3>(3, 3)
-            .copy_from(&self.rotational_at_origin());
+        self.at_origin().add_to_matrix(&mut out);
         out
     }
 
@@ -256,4 +261,11 @@ impl<T: Real> core::ops::AddAssign for OriginInertia<T> {
         self.first_moment += o.first_moment;
         self.rotational += o.rotational;
     }
+}
+
+/// `m v` for a 6×6 matrix, as explicit sums: nalgebra's generic product (gemv) measured
+/// markedly slower at this size.
+#[inline]
+pub(crate) fn mul_matrix6<T: Real>(m: &Matrix6<T>, v: &Vector6<T>) -> Vector6<T> {
+    Vector6::from_fn(|r, _| (0..6).fold(T::zero(), |acc, c| acc + m[(r, c)] * v[c]))
 }
