@@ -24,20 +24,23 @@ const RPY_SINGULARITY: f64 = 1e-9;
 /// Writes twist `m` as column `i` of a 6 × n matrix.
 #[inline]
 pub(crate) fn set_column<T: Real, J: JacobianBuf<T>>(j: &mut J, i: usize, m: &Motion<T>) {
-    j[(0, i)] = m.linear.x;
-    j[(1, i)] = m.linear.y;
-    j[(2, i)] = m.linear.z;
-    j[(3, i)] = m.angular.x;
-    j[(4, i)] = m.angular.y;
-    j[(5, i)] = m.angular.z;
+    // one bounds check for the column (column-major, 6 entries each)
+    let c = &mut j.as_mut_slice()[6 * i..6 * i + 6];
+    c[0] = m.linear.x;
+    c[1] = m.linear.y;
+    c[2] = m.linear.z;
+    c[3] = m.angular.x;
+    c[4] = m.angular.y;
+    c[5] = m.angular.z;
 }
 
 /// Column `i` of a 6 × n matrix as a twist.
 #[inline]
 pub(crate) fn column<T: Real, J: JacobianBuf<T>>(j: &J, i: usize) -> Motion<T> {
+    let c = &j.as_slice()[6 * i..6 * i + 6];
     Motion::new(
-        Vector3::new(j[(0, i)], j[(1, i)], j[(2, i)]),
-        Vector3::new(j[(3, i)], j[(4, i)], j[(5, i)]),
+        Vector3::new(c[0], c[1], c[2]),
+        Vector3::new(c[3], c[4], c[5]),
     )
 }
 
