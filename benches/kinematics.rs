@@ -1,16 +1,25 @@
-//! Criterion benchmarks: forward kinematics and the tip Jacobian (UR5, Panda).
+//! Criterion benchmarks: forward kinematics, the tip Jacobian and J̇ (UR5, Panda, a 7-joint
+//! DH arm), f64 and f32.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use limbkin_benches::{models, state};
+use limbkin_benches::{models, state_in};
 use limbkin_core::algo::jacobian::{frame_jacobian, frame_jacobian_time_variation};
 use limbkin_core::algo::kinematics::{forward_kinematics, frame_placement};
-use limbkin_core::{Reference, Workspace};
+use limbkin_core::{Model, Real, Reference, Workspace};
 use std::hint::black_box;
 
 fn kinematics(c: &mut Criterion) {
     for (name, model) in models() {
+        kinematics_in(c, name, &model);
+        kinematics_in(c, &format!("{name}/f32"), &model.cast::<f32>());
+    }
+}
+
+fn kinematics_in<T: Real>(c: &mut Criterion, name: &str, model: &Model<T>) {
+    {
+        let model = model.clone();
         let mut ws = Workspace::new(&model);
-        let (q, qd) = (state(model.dof(), 1), state(model.dof(), 2));
+        let (q, qd): (Vec<T>, Vec<T>) = (state_in(model.dof(), 1), state_in(model.dof(), 2));
         c.bench_function(&format!("{name}/forward_kinematics"), |b| {
             b.iter(|| forward_kinematics(&model, &mut ws, black_box(&q)).unwrap())
         });

@@ -22,9 +22,39 @@ pub fn panda() -> Model<f64> {
     Model::from_urdf_str(include_str!("../../tests/models/panda.urdf"), &opts).expect("panda.urdf")
 }
 
+/// A 7-joint arm from a standard DH table: the KUKA LBR iiwa 14's kinematics
+/// (d = 0.36, 0, 0.42, 0, 0.4, 0, 0.126 m; α = ∓π/2), link masses close to the published
+/// ones (4, 4, 3, 2.7, 1.7, 1.8, 0.3 kg) with uniform-cylinder-like inertias — for timing
+/// a 7-joint DH model, not for its physics.
+pub fn dh7() -> Model<f64> {
+    use core::f64::consts::FRAC_PI_2 as H;
+    use limbkin_core::{DhConvention, DhJoint, Inertia};
+    use nalgebra::{Matrix3, Vector3};
+    let d = [0.36, 0.0, 0.42, 0.0, 0.4, 0.0, 0.126];
+    let alpha = [-H, H, H, -H, -H, H, 0.0];
+    let mass = [4.0, 4.0, 3.0, 2.7, 1.7, 1.8, 0.3];
+    let rows: Vec<DhJoint<f64>> = (0..7)
+        .map(|k| {
+            let m = mass[k];
+            let inertia = Inertia::new(
+                m,
+                Vector3::new(0.0, 0.02 * (k as f64 - 3.0), 0.05),
+                Matrix3::from_diagonal(&Vector3::new(0.02 * m, 0.018 * m, 0.008 * m)),
+            );
+            DhJoint::revolute(0.0, alpha[k], d[k], 0.0).with_inertia(inertia)
+        })
+        .collect();
+    Model::from_dh(&rows, DhConvention::Standard, None, None).expect("a valid DH table")
+}
+
 /// The benchmarked models.
 pub fn models() -> Vec<(&'static str, Model<f64>)> {
-    vec![("ur5", ur5()), ("panda", panda())]
+    vec![("ur5", ur5()), ("panda", panda()), ("dh7", dh7())]
+}
+
+/// [`state`] in another scalar type.
+pub fn state_in<T: limbkin_core::Real>(n: usize, seed: u64) -> Vec<T> {
+    state(n, seed).into_iter().map(nalgebra::convert).collect()
 }
 
 /// A deterministic pseudo-random state in [-1, 1] per joint (SplitMix64).
