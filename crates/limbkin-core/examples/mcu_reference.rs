@@ -36,8 +36,13 @@ fn main() {
         print!("{reference}");
         return;
     };
-    let firmware =
-        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
+    let firmware = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(e) => {
+            eprintln!("cannot read {path}: {e}");
+            std::process::exit(2);
+        }
+    };
     let (want, got) = (parse(&reference), parse(&firmware));
     let mut failures = 0;
     for (name, w) in &want {
