@@ -427,6 +427,55 @@ def test_bad_out_raises_and_is_left_untouched(panda: Robot, method: str) -> None
             assert (out == 7.0).all()
 
 
+@pytest.mark.parametrize("method", WITH_OUT)
+def test_bad_out_of_a_single_state_raises_and_is_left_untouched(panda: Robot, method: str) -> None:
+    """A single state takes a fast path (untracked borrows); a bad ``out`` must still be
+    rejected by the general checks, never written."""
+    s = pick(states(panda, 1, seed=7), 0)
+    item = item_shape(panda, method)
+    read_only = np.full(item, 7.0)
+    read_only.flags.writeable = False
+    fortran_or_strided = (np.full(item, 7.0, order="F") if len(item) > 1
+                          else np.full((2 * item[0],), 7.0)[::2])
+    cases: list[tuple[Any, type[Exception], str]] = [
+        (read_only, ValueError, "out: cannot write the array"),
+        (fortran_or_strided, ValueError, "out: expected a C-contiguous array"),
+        (np.full(item, 7.0, dtype=np.float32), TypeError, "out: expected a float64 numpy array"),
+        (np.full((1, *item), 7.0), ValueError, "out: expected shape"),
+    ]
+    for out, exc, match in cases:
+        with pytest.raises(exc, match=match):
+            compute(panda, method, s, out=out)
+        assert (out == 7.0).all()
+
+
+@pytest.mark.parametrize("method", [m for m in WITH_OUT if BATCHED[m]["shape"] == ("dof",)])
+def test_out_sharing_memory_with_an_input_is_rejected(panda: Robot, method: str) -> None:
+    """``out`` that is (or overlaps) an input would be read while written: an error, the
+    input unchanged — for a single state (fast path) and for a batch."""
+    for s in (pick(states(panda, 1, seed=8), 0), states(panda, 4, seed=8)):
+        for name in BATCHED[method]["inputs"]:
+            inputs = {k: v.copy() for k, v in s.items()}
+            before = inputs[name].copy()
+            with pytest.raises(ValueError, match="out: cannot write the array"):
+                compute(panda, method, inputs, out=inputs[name])
+            assert np.array_equal(inputs[name], before)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_single_state_fast_path_equals_the_general_path(panda: Robot, method: str) -> None:
+    """Contiguous float64 (fast path), a list, a strided view and float32 (general path)
+    give the same numbers."""
+    s = pick(states(panda, 1, seed=9), 0)
+    fast = compute(panda, method, s)
+    as_list = compute(panda, method, {k: v.tolist() for k, v in s.items()})
+    strided = compute(panda, method, {k: np.repeat(v, 2)[::2] for k, v in s.items()})
+    assert np.array_equal(fast, as_list) and np.array_equal(fast, strided)
+    as_f32 = compute(panda, method, {k: v.astype(np.float32) for k, v in s.items()})
+    again = compute(panda, method, {k: v.astype(np.float32).astype(np.float64) for k, v in s.items()})
+    assert np.array_equal(as_f32, again)
+
+
 # -------------------------------------------------------------------- configurations
 
 

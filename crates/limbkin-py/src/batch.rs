@@ -10,6 +10,9 @@ use std::sync::{Arc, Mutex};
 const PARALLEL_THRESHOLD: usize = 256;
 /// Rows per rayon task at least, so that a task amortizes its workspace.
 const MIN_ROWS_PER_TASK: usize = 64;
+/// Tasks per thread of a large batch: enough that a thread slowed by other work does not
+/// hold up the call, few enough that workspaces and task hand-offs cost nothing per row.
+const TASKS_PER_THREAD: usize = 4;
 
 /// Workspaces kept for reuse by single calls (one per concurrently calling thread), boxed
 /// so that taking one out and putting it back moves a pointer, not the whole struct.
@@ -79,14 +82,21 @@ where
             thread_pool()
         };
         if let Some(threads) = parallel {
+            // a few tasks per thread (load balance on a shared machine), each with one
+            // workspace for all its rows
+            let tasks = threads.current_num_threads() * TASKS_PER_THREAD;
+            let rows_per_task = rows.div_ceil(tasks).max(MIN_ROWS_PER_TASK);
             threads.install(|| {
-                out.par_chunks_mut(stride)
+                out.par_chunks_mut(stride * rows_per_task)
                     .enumerate()
-                    .with_min_len(MIN_ROWS_PER_TASK)
-                    .try_for_each_init(
-                        || Workspace::new(model),
-                        |ws, (i, row)| f(model, ws, i, row),
-                    )
+                    .try_for_each(|(task, chunk)| {
+                        let mut ws = Workspace::new(model);
+                        let first = task * rows_per_task;
+                        chunk
+                            .chunks_exact_mut(stride)
+                            .enumerate()
+                            .try_for_each(|(k, row)| f(model, &mut ws, first + k, row))
+                    })
             })
         } else {
             pool.with(model, |ws| {

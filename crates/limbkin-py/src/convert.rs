@@ -1,8 +1,10 @@
 //! numpy ⇄ Rust: one conversion per argument, shape and value checks with messages that
 //! name the argument, the expected and the received shape.
 
+use numpy::npyffi::{_PyArray_GET_ITEM_DATA, NPY_ARRAY_WRITEABLE};
 use numpy::{
-    PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods,
+    PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn,
+    PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -76,7 +78,7 @@ pub fn as_float_array<'py>(
     Ok(arr.cast_into::<PyArrayDyn<f64>>()?)
 }
 
-fn check_finite(name: &str, data: &[f64], width: usize) -> PyResult<()> {
+pub(crate) fn check_finite(name: &str, data: &[f64], width: usize) -> PyResult<()> {
     if let Some(i) = data.iter().position(|x| !x.is_finite()) {
         let at = if data.len() > width {
             format!("[{}, {}]", i / width, i % width)
@@ -198,4 +200,54 @@ pub fn batched_shape(batch: Option<usize>, item: &[usize]) -> Vec<usize> {
     }
     s.extend_from_slice(item);
     s
+}
+
+/// The data of `obj` when it is a C-contiguous float64 numpy array of shape `(width,)`,
+/// borrowed without rust-numpy's borrow tracking (about 0.1 µs per array, the largest part
+/// of a single call's overhead); `None` for anything else (the caller takes the general
+/// path, which converts or reports).
+///
+/// # Safety
+/// The slice must not outlive the GIL being held without a release in between (no other
+/// Python code may run and mutate or free the array), and no mutable slice of an output
+/// may overlap it (check with [`overlaps`]).
+#[allow(unsafe_code)] // the one place inputs skip borrow tracking; the contract above
+pub unsafe fn plain_vector<'a>(obj: &'a Bound<'_, PyAny>, width: usize) -> Option<&'a [f64]> {
+    let a = obj.cast::<PyArray1<f64>>().ok()?;
+    if a.len() != width || !a.is_c_contiguous() {
+        return None;
+    }
+    // SAFETY: contiguous float64 of `width` entries; lifetime and aliasing by the caller.
+    unsafe { a.as_slice() }.ok()
+}
+
+/// `obj` as a writeable, C-contiguous float64 array of exactly `shape`; `None` for anything
+/// else (the general path [`output`] reports what is wrong).
+#[allow(unsafe_code)] // reads the array's flags
+pub fn plain_output<'py>(
+    obj: &Bound<'py, PyAny>,
+    shape: &[usize],
+) -> Option<Bound<'py, PyArrayDyn<f64>>> {
+    let a = obj.cast::<PyArrayDyn<f64>>().ok()?;
+    // SAFETY: reading the flags field of a live array object.
+    let writeable =
+        unsafe { (*_PyArray_GET_ITEM_DATA(a.as_array_ptr())).flags } & NPY_ARRAY_WRITEABLE != 0;
+    (a.shape() == shape && a.is_c_contiguous() && writeable).then(|| a.clone())
+}
+
+/// Whether two slices share memory.
+pub fn overlaps(a: &[f64], b: &[f64]) -> bool {
+    let (a, b) = (a.as_ptr_range(), b.as_ptr_range());
+    a.start < b.end && b.start < a.end
+}
+
+/// A new float64 array of `shape` whose entries are not initialized: for outputs of which
+/// every entry is written before Python sees them (the batched methods' rows). Skips
+/// numpy's zeroing, which for a large batch costs as much as computing FK: the first touch
+/// of fresh pages.
+#[allow(unsafe_code)] // uninitialized memory, written in full by the caller
+pub fn uninit_output<'py>(py: Python<'py>, shape: &[usize]) -> Bound<'py, PyArrayDyn<f64>> {
+    // SAFETY: f64 has no invalid bit patterns; the callers overwrite every entry (see
+    // `Robot::per_row`), and an error drops the array before Python can read it.
+    unsafe { PyArrayDyn::new(py, shape, false) }
 }

@@ -57,13 +57,16 @@
 //! `compile_error!` saying what was expected.
 
 use crate::batch::run;
-use crate::convert::{batched_shape, output, vectors, vectors_like, writable};
+use crate::convert::{
+    batched_shape, check_finite, output, overlaps, plain_output, plain_vector, uninit_output,
+    vectors, vectors_like, writable,
+};
 use crate::errors::IntoPy;
 use crate::robot::{reference, Robot, Wrenches};
 use limbkin_core::algo::external::ExternalWrench;
 use limbkin_core::{FrameId, Model, Reference, Workspace, SE3};
 use nalgebra::{DMatrix, DVector, Matrix6xX};
-use numpy::{PyArrayDyn, PyUntypedArrayMethods};
+use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
@@ -191,7 +194,9 @@ macro_rules! batched_methods {
                             let $q = row.q;
                             let [$($x),*] = row.extras;
                             $(let $fx = row.f_ext;)?
-                            $(let $out = &mut *out_row;)?
+                            // a call that writes its row itself starts from zeros
+                            // (the output may be uninitialized: `uninit_output`)
+                            $(let $out = { out_row.fill(0.0); &mut *out_row };)?
                             $crate::declare::RowValue::write($call?, out_row);
                             Ok(())
                         },
@@ -482,6 +487,9 @@ impl Robot {
             ) -> limbkin_core::Result<()>
             + Sync,
     {
+        if let Some(result) = self.single_state(py, q, &extras, f_ext, item, out, &f)? {
+            return Ok(result);
+        }
         let dof = self.model.dof();
         let q = vectors(q, "q", dof)?;
         let extras: Vec<_> = extras
@@ -493,7 +501,11 @@ impl Robot {
             None => Vec::new(),
         };
         let per_row_wrenches = f_ext.map_or(0, |w| w.len());
-        let result = output(py, out, &batched_shape(q.batch, item))?;
+        let shape = batched_shape(q.batch, item);
+        let result = match out {
+            None => uninit_output(py, &shape),
+            Some(_) => output(py, out, &shape)?,
+        };
         {
             let mut w = writable(&result)?;
             let data = w.as_slice_mut()?;
@@ -520,5 +532,74 @@ impl Robot {
             .py()?;
         }
         Ok(result)
+    }
+
+    /// The fast path of [`Robot::per_row`] for the common single call: every input a
+    /// C-contiguous float64 array of shape (dof,), `out` absent or exactly right. Inputs
+    /// are read without rust-numpy's borrow tracking (sound: the GIL stays held from here
+    /// to the end of the computation, so no Python code runs meanwhile, and an `out` that
+    /// shares memory with an input goes to the general path, which rejects it). `None`:
+    /// not this case; the general path converts, checks and reports.
+    #[allow(clippy::too_many_arguments)]
+    #[allow(unsafe_code)] // untracked borrows of the inputs and of the output, as described
+    fn single_state<'py, const N: usize, F>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        extras: &[(&Bound<'py, PyAny>, &'static str); N],
+        f_ext: Option<&Wrenches>,
+        item: &[usize],
+        out: Option<&Bound<'py, PyAny>>,
+        f: &F,
+    ) -> PyResult<Option<Array<'py>>>
+    where
+        F: Fn(
+            &Model<f64>,
+            &mut Workspace<f64>,
+            &Row<'_, N>,
+            &mut [f64],
+        ) -> limbkin_core::Result<()>,
+    {
+        let dof = self.model.dof();
+        // SAFETY (all three blocks): see the doc comment; the slices live within this call.
+        let Some(qs) = (unsafe { plain_vector(q, dof) }) else {
+            return Ok(None);
+        };
+        let mut xs: [&[f64]; N] = [&[]; N];
+        for (x, (obj, _)) in xs.iter_mut().zip(extras) {
+            match unsafe { plain_vector(obj, dof) } {
+                Some(s) => *x = s,
+                None => return Ok(None),
+            }
+        }
+        let result = match out {
+            None => uninit_output(py, item),
+            Some(o) => match plain_output(o, item) {
+                Some(a) => a,
+                None => return Ok(None),
+            },
+        };
+        let data = unsafe { result.as_slice_mut() }
+            .map_err(|e| pyo3::exceptions::PyValueError::new_err(format!("out: {e}")))?;
+        if overlaps(data, qs) || xs.iter().any(|x| overlaps(data, x)) {
+            return Ok(None);
+        }
+        check_finite("q", qs, dof)?;
+        for (x, (_, name)) in xs.iter().zip(extras) {
+            check_finite(name, x, dof)?;
+        }
+        let wrenches = match f_ext {
+            Some(w) => w.rows(None)?,
+            None => Vec::new(),
+        };
+        let row = Row {
+            q: qs,
+            extras: xs,
+            f_ext: &wrenches,
+        };
+        self.pool
+            .with(&self.model, |ws| f(&self.model, ws, &row, data))
+            .py()?;
+        Ok(Some(result))
     }
 }
