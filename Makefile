@@ -19,7 +19,7 @@ $(VENV)/.created:
 	touch $@
 
 $(VENV)/.test-deps: $(VENV)/.created
-	$(PIP) install -q "pytest>=7" "mypy>=1.10" "pin>=3" "example-robot-data>=4" "scipy>=1.10"
+	$(PIP) install -q "pytest>=7" "mypy>=1.10" "pin>=3" "example-robot-data>=4" "scipy>=1.10" "hypothesis>=6"
 	touch $@
 
 develop: $(VENV)/.created
@@ -77,7 +77,10 @@ $(VENV)/.cpp-deps: $(VENV)/.test-deps
 bench-cpp: $(VENV)/.cpp-deps
 	$(PY) benches/cpp/compare.py
 
+# limbkin vs pin (and dynibo, installed here if the index has it) from Python, one run;
+# writes benches/results/latest.json
 compare: $(VENV)/.test-deps develop
+	-$(PIP) install -q "dynibo>=0.5" || echo "compare: dynibo not installable; comparing with pin only"
 	$(PY) benches/compare.py
 
 clean:

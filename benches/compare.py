@@ -1,99 +1,308 @@
-"""limbkin vs Pinocchio from Python, same states, one run: per-call times and ratios.
+"""limbkin vs Pinocchio (and dynibo, if installed) from Python, same states, one run.
 
-Usage: ``python benches/compare.py [--states N] [--repeats R]`` (``make compare``).
+Usage: ``python benches/compare.py [--states N] [--batch B] [--rounds R] [--json PATH]
+[--no-rust]`` (``make compare``).
 
-For each robot (example-robot-data's UR5 and Panda) and algorithm, both libraries compute
-the same N random states; each timing is the median over R repeats of the loop; the
-ratio is Pinocchio time / limbkin time (> 1: limbkin is faster). "batched" times limbkin's
-(B, dof) call against Pinocchio's per-state loop (Pinocchio's Python API has no batch call).
-Results go to stdout; BENCHMARKS.md keeps dated runs.
+For each robot (example-robot-data's UR5, Panda arm and xArm7) and algorithm, the
+libraries compute the same N random states (every entry of q, q̇, q̈ uniform in [-1, 1],
+generated ahead), in alternating rounds; each figure is the median over the rounds of
+the mean time per call of one loop over all states.
+
+- **single**: one state per call (``robot.fk(q)``; Pinocchio's ``pin.forwardKinematics``
+  + ``pin.updateFramePlacement``, …), limbkin also with ``out=`` (a preallocated result).
+  Ratio = limbkin / Pinocchio; target ≤ 0.5, never > 1.
+- **batch**: one limbkin call on a (B, dof) batch (GIL released, both cores), µs per state
+  and states per second; against Pinocchio's per-state loop and against limbkin's
+  single-thread Rust time for the same algorithm (the ``timings`` binary of
+  ``make bench-cpp``, same URDF, run here unless ``--no-rust``). Targets: FK + Jacobian
+  ≥ 10 M states/s; batched rnea, aba, mass_matrix ≤ 0.6 × single-thread Rust per state.
+
+Prints the tables and writes ``benches/results/latest.json`` (machine, versions, every
+figure); BENCHMARKS.md keeps dated runs. Before timing, every algorithm's result is
+checked against Pinocchio's on a few states (1e-9), so the loops time the same maths.
 """
 
 from __future__ import annotations
 
 import argparse
+import datetime
+import json
+import os
 import platform
 import statistics
+import subprocess
 import sys
 import time
 import warnings
 from pathlib import Path
-from typing import Callable, Dict, List, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 import pinocchio as pin
 
 import limbkin
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python" / "tests"))
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "python" / "tests"))
 from robots_catalog import CATALOG  # noqa: E402
 from pin_oracle import pinocchio_chain  # noqa: E402
 
+try:  # optional third library (https://pypi.org/project/dynibo/)
+    import dynibo  # type: ignore[import-not-found]
+except ImportError:  # pragma: no cover - optional
+    dynibo = None
 
-def median_time(fn: Callable[[], object], repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+ROBOTS = ("ur5", "panda", "xarm7")
+LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+Loop = Callable[[], object]
+
+
+def mean_call_time(fn: Loop, calls: int) -> float:
+    """µs per call of ``fn`` (a loop over ``calls`` states)."""
+    t0 = time.perf_counter()
+    fn()
+    return (time.perf_counter() - t0) / calls * 1e6
+
+
+def rust_timings(urdf: Path, tip: str, base: Optional[str]) -> Dict[str, float]:
+    """µs per call of limbkin's single-thread Rust (``timings`` binary); {} if unavailable."""
+    cmd = ["cargo", "run", "--release", "-q", "-p", "limbkin-benches", "--bin", "timings", "--",
+           str(urdf), tip] + ([base] if base else []) + ["--states", "100000"]
+    try:
+        out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=True, timeout=900).stdout
+    except (OSError, subprocess.SubprocessError) as e:
+        print(f"(no single-thread Rust reference: {e})")
+        return {}
+    return {name: float(us) for name, us in (line.split() for line in out.splitlines() if line.strip())}
+
+
+class Case:
+    """One algorithm: Pinocchio's loop, limbkin's loops (single, out=, batch), dynibo's."""
+
+    def __init__(self, name: str, pin_loop: Loop, lk_single: Loop, lk_out: Optional[Loop],
+                 lk_batch: Optional[Loop], lk_batch_out: Optional[Loop], dyn_loop: Optional[Loop],
+                 rust: Optional[str]) -> None:
+        self.name, self.pin_loop, self.lk_single, self.lk_out = name, pin_loop, lk_single, lk_out
+        self.lk_batch, self.lk_batch_out, self.dyn_loop, self.rust = lk_batch, lk_batch_out, dyn_loop, rust
+
+
+def check_same(name: str, a: Any, b: Any) -> None:
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    err = np.abs(a - b).max() / max(1.0, np.abs(b).max())
+    if not err < 1e-9:
+        raise SystemExit(f"compare.py: {name}: limbkin and the reference differ by {err:.3g}")
+
+
+def robot_cases(rid: str, n: int, batch: int) -> Tuple[List[Case], Any, Dict[str, Any]]:
+    entry = {e.id: e for e in CATALOG}[rid]
+    chain = pinocchio_chain(entry)
+    model, data, fid = chain.model, chain.data, chain.tip_fid
+    model.gravity.linear = np.array([0.0, 0.0, -9.81])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", limbkin.ModelWarning)
+        robot = limbkin.Robot.from_urdf(str(entry.urdf), base=entry.base, tip=entry.tip)
+    dof = robot.dof
+    rng = np.random.default_rng(42)
+    Q, QD, QDD = (rng.uniform(-1.0, 1.0, (n, dof)) for _ in range(3))
+    QP = [chain.to_pin_q(q) for q in Q]
+    q_rows, qd_rows, qdd_rows = list(Q), list(QD), list(QDD)
+    QB, QDB, QDDB = Q[:batch].copy(), QD[:batch].copy(), QDD[:batch].copy()
+
+    # correctness first: the loops below must time the same maths
+    for k in range(5):
+        q, v, a, qp = Q[k], QD[k], QDD[k], QP[k]
+        check_same("fk", robot.fk(q), chain.fk(q))
+        check_same("jacobian", robot.jacobian(q), chain.jacobian(q, "local_world_aligned"))
+        check_same("jacobian_dot", robot.jacobian_dot(q, v), chain.jacobian_dot(q, v, "local_world_aligned"))
+        check_same("rnea", robot.rnea(q, v, a), pin.rnea(model, data, qp, v, a))
+        check_same("aba", robot.aba(q, v, a), pin.aba(model, data, qp, v, a))
+        check_same("gravity", robot.gravity_torques(q), pin.computeGeneralizedGravity(model, data, qp))
+        m = pin.crba(model, data, qp)
+        check_same("crba", np.triu(robot.mass_matrix(q)), np.triu(m))
+
+    out16, out6n = np.empty((4, 4)), np.empty((6, dof))
+    out_n, out_nn = np.empty(dof), np.empty((dof, dof))
+    b16, b6n = np.empty((batch, 4, 4)), np.empty((batch, 6, dof))
+    b_n, b_nn = np.empty((batch, dof)), np.empty((batch, dof, dof))
+
+    def pin_fk() -> None:
+        for qp in QP:
+            pin.forwardKinematics(model, data, qp)
+            pin.updateFramePlacement(model, data, fid)
+
+    def pin_jdot() -> None:
+        for qp, v in zip(QP, qd_rows):
+            pin.computeJointJacobiansTimeVariation(model, data, qp, v)
+            pin.getFrameJacobianTimeVariation(model, data, fid, LWA)
+
+    cases = [
+        Case("fk", pin_fk,
+             lambda: [robot.fk(q) for q in q_rows], lambda: [robot.fk(q, out=out16) for q in q_rows],
+             lambda: robot.fk(QB), lambda: robot.fk(QB, out=b16), None, "fk"),
+        Case("jacobian",
+             lambda: [pin.computeFrameJacobian(model, data, qp, fid, LWA) for qp in QP],
+             lambda: [robot.jacobian(q) for q in q_rows],
+             lambda: [robot.jacobian(q, out=out6n) for q in q_rows],
+             lambda: robot.jacobian(QB), lambda: robot.jacobian(QB, out=b6n), None, "jacobian"),
+        Case("jacobian_dot", pin_jdot,
+             lambda: [robot.jacobian_dot(q, v) for q, v in zip(q_rows, qd_rows)],
+             lambda: [robot.jacobian_dot(q, v, out=out6n) for q, v in zip(q_rows, qd_rows)],
+             lambda: robot.jacobian_dot(QB, QDB), lambda: robot.jacobian_dot(QB, QDB, out=b6n), None,
+             "jacobian_dot"),
+        Case("rnea",
+             lambda: [pin.rnea(model, data, qp, v, a) for qp, v, a in zip(QP, qd_rows, qdd_rows)],
+             lambda: [robot.rnea(q, v, a) for q, v, a in zip(q_rows, qd_rows, qdd_rows)],
+             lambda: [robot.rnea(q, v, a, out=out_n) for q, v, a in zip(q_rows, qd_rows, qdd_rows)],
+             lambda: robot.rnea(QB, QDB, QDDB), lambda: robot.rnea(QB, QDB, QDDB, out=b_n), None, "rnea"),
+        Case("gravity",
+             lambda: [pin.computeGeneralizedGravity(model, data, qp) for qp in QP],
+             lambda: [robot.gravity_torques(q) for q in q_rows],
+             lambda: [robot.gravity_torques(q, out=out_n) for q in q_rows],
+             lambda: robot.gravity_torques(QB), lambda: robot.gravity_torques(QB, out=b_n), None, "gravity"),
+        Case("nonlinear_effects",
+             lambda: [pin.nonLinearEffects(model, data, qp, v) for qp, v in zip(QP, qd_rows)],
+             lambda: [robot.nonlinear_effects(q, v) for q, v in zip(q_rows, qd_rows)],
+             lambda: [robot.nonlinear_effects(q, v, out=out_n) for q, v in zip(q_rows, qd_rows)],
+             lambda: robot.nonlinear_effects(QB, QDB), lambda: robot.nonlinear_effects(QB, QDB, out=b_n),
+             None, None),
+        # Pinocchio's crba and computeMinverse fill the upper triangle only; limbkin the full matrix
+        Case("crba",
+             lambda: [pin.crba(model, data, qp) for qp in QP],
+             lambda: [robot.mass_matrix(q) for q in q_rows],
+             lambda: [robot.mass_matrix(q, out=out_nn) for q in q_rows],
+             lambda: robot.mass_matrix(QB), lambda: robot.mass_matrix(QB, out=b_nn), None, "crba"),
+        Case("aba",
+             lambda: [pin.aba(model, data, qp, v, a) for qp, v, a in zip(QP, qd_rows, qdd_rows)],
+             lambda: [robot.aba(q, v, a) for q, v, a in zip(q_rows, qd_rows, qdd_rows)],
+             lambda: [robot.aba(q, v, a, out=out_n) for q, v, a in zip(q_rows, qd_rows, qdd_rows)],
+             lambda: robot.aba(QB, QDB, QDDB), lambda: robot.aba(QB, QDB, QDDB, out=b_n), None, "aba"),
+        Case("minv",
+             lambda: [pin.computeMinverse(model, data, qp) for qp in QP],
+             lambda: [robot.minv(q) for q in q_rows],
+             lambda: [robot.minv(q, out=out_nn) for q in q_rows],
+             lambda: robot.minv(QB), lambda: robot.minv(QB, out=b_nn), None, "minv"),
+        Case("coriolis",
+             lambda: [pin.computeCoriolisMatrix(model, data, qp, v) for qp, v in zip(QP, qd_rows)],
+             lambda: [robot.coriolis_matrix(q, v) for q, v in zip(q_rows, qd_rows)],
+             lambda: [robot.coriolis_matrix(q, v, out=out_nn) for q, v in zip(q_rows, qd_rows)],
+             lambda: robot.coriolis_matrix(QB, QDB), lambda: robot.coriolis_matrix(QB, QDB, out=b_nn),
+             None, "coriolis"),
+    ]
+    d = None
+    if dynibo is not None:
+        try:
+            d = dynibo.Robot.from_urdf(str(entry.urdf))
+        except dynibo.DyniboError as e:
+            print(f"(dynibo cannot load {entry.urdf.name}: {e})")
+    if d is not None:
+        tid = d.link_id(entry.tip)
+        dyn_loops = {
+            "fk": lambda: [d.forward_kinematics(q, tid) for q in q_rows],
+            "jacobian": lambda: [d.jacobian(q, tid) for q in q_rows],
+            "jacobian_dot": lambda: [d.jacobian_derivative(q, v, tid) for q, v in zip(q_rows, qd_rows)],
+            "rnea": lambda: [d.inverse_dynamics(q, v, a) for q, v, a in zip(q_rows, qd_rows, qdd_rows)],
+            "gravity": lambda: [d.gravity(q) for q in q_rows],
+            "nonlinear_effects": lambda: [d.velocity_product_forces(q, v) for q, v in zip(q_rows, qd_rows)],
+            "crba": lambda: [d.mass_matrix(q) for q in q_rows],
+            "aba": lambda: [d.forward_dynamics(q, v, a) for q, v, a in zip(q_rows, qd_rows, qdd_rows)],
+        }
+        # dynibo's conventions, checked where they are known: M as is, the Jacobian
+        # column-major [angular; linear] in base axes
+        check_same("dynibo mass_matrix", np.asarray(d.mass_matrix(Q[0])).reshape(dof, dof),
+                   robot.mass_matrix(Q[0]))
+        if entry.base == _urdf_root(entry.urdf):  # dynibo's poses are in the URDF root's frame
+            jd = np.asarray(d.jacobian(Q[0], tid)).reshape(6, dof, order="F")
+            check_same("dynibo jacobian", np.vstack([jd[3:], jd[:3]]), robot.jacobian(Q[0]))
+        for c in cases:
+            c.dyn_loop = dyn_loops.get(c.name)
+    info = {"dof": dof, "urdf": str(entry.urdf.relative_to(entry.urdf.parents[3])), "base": entry.base,
+            "tip": entry.tip}
+    return cases, (entry.urdf, entry.tip, entry.base), info
+
+
+def _urdf_root(urdf: Path) -> str:
+    """The root link of a URDF (dynibo's chains start there)."""
+    import xml.etree.ElementTree as ET
+
+    tree = ET.parse(urdf).getroot()
+    children = {j.find("child").get("link") for j in tree.findall("joint")}  # type: ignore[union-attr]
+    return next(str(link.get("name")) for link in tree.findall("link") if link.get("name") not in children)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--states", type=int, default=2000)
-    ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--states", type=int, default=10000, help="states per single-call loop")
+    ap.add_argument("--batch", type=int, default=10000, help="states per batched call")
+    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--json", type=Path, default=ROOT / "benches" / "results" / "latest.json")
+    ap.add_argument("--no-rust", action="store_true", help="skip the single-thread Rust reference")
     args = ap.parse_args()
-    n, reps = args.states, args.repeats
-    print(f"limbkin {limbkin.__version__} vs pinocchio {pin.__version__}; python {platform.python_version()}, "
-          f"{platform.machine()}; {n} states, median of {reps} repeats")
-    print(f"{'robot':<7} {'algorithm':<22} {'pinocchio µs':>13} {'limbkin µs':>11} {'ratio':>7}")
-    entries = {e.id: e for e in CATALOG}
-    for rid in ("ur5", "panda"):
-        entry = entries[rid]
-        chain = pinocchio_chain(entry)
-        model, data, fid = chain.model, chain.data, chain.tip_fid
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", limbkin.ModelWarning)
-            robot = limbkin.Robot.from_urdf(str(entry.urdf), base=entry.base, tip=entry.tip)
-        model.gravity.linear = np.array([0.0, 0.0, -9.81])
-        rng = np.random.default_rng(0)
-        Q = robot.random_configuration(n, seed=1)
-        QD, QDD = rng.uniform(-1, 1, Q.shape), rng.uniform(-1, 1, Q.shape)
-        QP = np.array([chain.to_pin_q(q) for q in Q])
-        lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    n, batch, rounds = args.states, min(args.batch, args.states), args.rounds
+    load = os.getloadavg()[0]
+    print(f"limbkin {limbkin.__version__} vs pinocchio {pin.__version__}"
+          + (f" and dynibo {dynibo.__version__}" if dynibo else "")
+          + f"; python {platform.python_version()}, {platform.machine()}, {os.cpu_count()} cores, load {load:.2f}")
+    print(f"{n} states per single-call loop, batches of {batch}; medians of {rounds} alternating rounds; µs")
+    report: Dict[str, Any] = {
+        "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "machine": {"python": platform.python_version(), "machine": platform.machine(),
+                    "processor": _cpu_name(), "cores": os.cpu_count(), "load": load},
+        "versions": {"limbkin": limbkin.__version__, "pinocchio": pin.__version__,
+                     "dynibo": dynibo.__version__ if dynibo else None},
+        "protocol": {"states": n, "batch": batch, "rounds": rounds}, "robots": {},
+    }
+    for rid in ROBOTS:
+        cases, (urdf, tip, base), info = robot_cases(rid, n, batch)
+        rust = {} if args.no_rust else rust_timings(urdf, tip, base)
+        samples: Dict[Tuple[str, str], List[float]] = {}
+        for c in cases:  # warm-up round, not counted (first-call costs, caches, page faults)
+            for fn in (c.pin_loop, c.lk_single, c.lk_out, c.dyn_loop, c.lk_batch, c.lk_batch_out):
+                if fn is not None:
+                    fn()
+        for _ in range(rounds):
+            for c in cases:
+                for kind, fn, calls in [("pin", c.pin_loop, n), ("single", c.lk_single, n), ("out", c.lk_out, n),
+                                        ("dynibo", c.dyn_loop, n), ("batch", c.lk_batch, batch),
+                                        ("batch_out", c.lk_batch_out, batch)]:
+                    if fn is not None:
+                        samples.setdefault((c.name, kind), []).append(mean_call_time(fn, calls))
+        med = {k: statistics.median(v) for k, v in samples.items()}
+        rows = {}
+        print(f"\n{rid} ({info['dof']} joints, tip {tip})")
+        print(f"{'algorithm':<18} {'pin':>7} {'limbkin':>8} {'ratio':>6} {'out=':>7} {'ratio':>6}"
+              + (f" {'dynibo':>7}" if dynibo else "")
+              + f" | {'batch/state':>11} {'M states/s':>10} {'vs pin':>6} {'Rust 1-thr':>10} {'vs Rust':>7}")
+        for c in cases:
+            p, s, o = med[(c.name, "pin")], med[(c.name, "single")], med[(c.name, "out")]
+            b = min(med[(c.name, "batch")], med[(c.name, "batch_out")])
+            r = rust.get(c.rust) if c.rust else None
+            dy = med.get((c.name, "dynibo"))
+            rows[c.name] = {"pinocchio_us": p, "limbkin_us": s, "limbkin_out_us": o, "dynibo_us": dy,
+                            "ratio": s / p, "ratio_out": o / p, "batch_us_per_state": med[(c.name, "batch")],
+                            "batch_out_us_per_state": med[(c.name, "batch_out")], "rust_single_thread_us": r,
+                            "batch_vs_rust": b / r if r else None}
+            print(f"{c.name:<18} {p:>7.3f} {s:>8.3f} {s / p:>6.2f} {o:>7.3f} {o / p:>6.2f}"
+                  + (f" {dy:>7.3f}" if dynibo and dy else (f" {'':>7}" if dynibo else ""))
+                  + f" | {b:>11.4f} {1 / b:>10.2f} {b / p:>6.3f} "
+                  + (f"{r:>10.3f} {b / r:>7.2f}" if r else f"{'':>10} {'':>7}"))
+        fkj = min(med[("fk", "batch")], med[("fk", "batch_out")]) + min(
+            med[("jacobian", "batch")], med[("jacobian", "batch_out")])
+        print(f"FK + Jacobian, batched: {fkj:.4f} µs per state = {1 / fkj:.2f} M states/s (target ≥ 10)")
+        report["robots"][rid] = {**info, "algorithms": rows, "fk_plus_jacobian_batch_M_states_per_s": 1 / fkj,
+                                 "rust_single_thread_us": rust}
+    args.json.parent.mkdir(parents=True, exist_ok=True)
+    args.json.write_text(json.dumps(report, indent=1) + "\n")
+    print(f"\nwrote {args.json}")
 
-        def pin_fk() -> None:
-            for qp in QP:
-                pin.forwardKinematics(model, data, qp)
-                pin.updateFramePlacement(model, data, fid)
 
-        def pin_jac() -> None:
-            for qp in QP:
-                pin.computeFrameJacobian(model, data, qp, fid, lwa)
-
-        cases: List[Tuple[str, Callable[[], object], Callable[[], object]]] = [
-            ("fk (tip)", pin_fk, lambda: [robot.fk(q) for q in Q]),
-            ("jacobian (tip, LWA)", pin_jac, lambda: [robot.jacobian(q) for q in Q]),
-            ("rnea", lambda: [pin.rnea(model, data, qp, v, a) for qp, v, a in zip(QP, QD, QDD)],
-             lambda: [robot.rnea(q, v, a) for q, v, a in zip(Q, QD, QDD)]),
-            ("crba", lambda: [pin.crba(model, data, qp) for qp in QP], lambda: [robot.mass_matrix(q) for q in Q]),
-            ("aba", lambda: [pin.aba(model, data, qp, v, a) for qp, v, a in zip(QP, QD, QDD)],
-             lambda: [robot.aba(q, v, a) for q, v, a in zip(Q, QD, QDD)]),
-            ("minv", lambda: [pin.computeMinverse(model, data, qp) for qp in QP], lambda: [robot.minv(q) for q in Q]),
-            ("fk batched", pin_fk, lambda: robot.fk(Q)),
-            ("jacobian batched", pin_jac, lambda: robot.jacobian(Q)),
-            ("rnea batched", lambda: [pin.rnea(model, data, qp, v, a) for qp, v, a in zip(QP, QD, QDD)],
-             lambda: robot.rnea(Q, QD, QDD)),
-            ("aba batched", lambda: [pin.aba(model, data, qp, v, a) for qp, v, a in zip(QP, QD, QDD)],
-             lambda: robot.aba(Q, QD, QDD)),
-        ]
-        results: Dict[str, float] = {}
-        for name, pin_fn, lk_fn in cases:
-            tp = median_time(pin_fn, reps) / n * 1e6
-            tl = median_time(lk_fn, reps) / n * 1e6
-            results[name] = tp / tl
-            print(f"{rid:<7} {name:<22} {tp:>13.3f} {tl:>11.3f} {tp / tl:>7.2f}")
+def _cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor()
 
 
 if __name__ == "__main__":

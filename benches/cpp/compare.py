@@ -42,6 +42,7 @@ RUST_BIN = ROOT / "target" / "release" / "timings"
 ROBOTS = [
     ("UR5", "ur_description/urdf/ur5_robot.urdf", "ee_link", None),
     ("Panda arm", "panda_description/urdf/panda.urdf", "panda_hand", "panda_link0"),
+    ("xArm7", "xarm_description/urdf/xarm7.urdf", "link_eef", None),
 ]
 # table rows: (label, Pinocchio's line, limbkin's line)
 ROWS = [
