@@ -18,6 +18,10 @@ Analysis and control (the Jacobian put to work): ``Robot.singular_values``,
 :mod:`limbkin.results`.
 """
 
+from types import MappingProxyType
+from typing import Mapping
+
+from limbkin import _limbkin
 from limbkin._limbkin import (
     ConvergenceError,
     LimbkinError,
@@ -36,6 +40,10 @@ from limbkin.builder import ChainBuilder
 from limbkin.results import IkResult, ScanResult, SingularityReport, Trajectory
 from limbkin import path, robots
 
+#: The default bounds on a URDF document (bytes, nesting depth, XML nodes, name and
+#: attribute lengths); ``Robot.from_urdf(..., limits={"max_depth": 200})`` overrides some.
+URDF_LIMITS: Mapping[str, int] = MappingProxyType(dict(_limbkin.URDF_LIMITS))
+
 __all__ = [
     "ChainBuilder",
     "ConvergenceError",
@@ -48,6 +56,7 @@ __all__ = [
     "SingularError",
     "SingularityReport",
     "Trajectory",
+    "URDF_LIMITS",
     "UrdfError",
     "__version__",
     "path",

@@ -50,6 +50,7 @@ _IkTask = Literal["pose", "position", "orientation"]
 # f_ext_reference="local"), "options" (keyword option -> default, None or a str), "shape"
 # (the per-state output: an int, "dof" or "dof+k" per axis; (): a float) and "out" (bool).
 BATCHED_METHODS: tuple[dict[str, Any], ...]
+URDF_LIMITS: dict[str, int]
 
 class _Trajectory(TypedDict):
     """The result of ``Robot.simulate`` (S = steps + 1 samples)."""
@@ -111,8 +112,16 @@ class Robot:
         base: str | None = None,
         tip: str | None = None,
         strict: bool = False,
+        limits: dict[str, int] | None = None,
     ) -> Robot:
-        """The chain ``base → tip`` of a URDF file (defaults: root link, single leaf)."""
+        """The chain ``base → tip`` of a URDF file (defaults: root link, single leaf).
+
+        Gravity: the URDF root's −z (9.81 m/s²) in the base frame, the links above the
+        base at rest. ``ModelWarning`` for doubtful inertias of links the chain carries
+        and for revolute/prismatic joints without ``<limit>`` (loaded unlimited);
+        ``strict=True`` makes them errors. ``limits`` overrides some of
+        ``limbkin.URDF_LIMITS``; a document beyond one is a ``UrdfError`` naming it.
+        """
 
     @staticmethod
     def from_urdf_string(
@@ -120,6 +129,7 @@ class Robot:
         base: str | None = None,
         tip: str | None = None,
         strict: bool = False,
+        limits: dict[str, int] | None = None,
     ) -> Robot:
         """As ``from_urdf``, from the text of a URDF document."""
 

@@ -18,4 +18,5 @@ mod resolved_rate;
 mod scalar_f32;
 mod spatial_identities;
 mod storage;
+mod urdf_loading;
 mod worked_examples;

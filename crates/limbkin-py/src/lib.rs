@@ -28,6 +28,11 @@ fn _limbkin(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "BATCHED_METHODS",
         declare::table(m.py(), methods::BATCHED_METHODS)?,
     )?;
+    let limits = pyo3::types::PyDict::new(m.py());
+    for (name, value) in robot::urdf_limits_table(&Default::default()) {
+        limits.set_item(name, value)?;
+    }
+    m.add("URDF_LIMITS", limits)?;
     m.add_function(wrap_pyfunction!(rotations::rotation_to_rpy, m)?)?;
     m.add_function(wrap_pyfunction!(rotations::rotation_to_quaternion, m)?)?;
     m.add_function(wrap_pyfunction!(rotations::rpy_to_rotation, m)?)?;

@@ -6,13 +6,13 @@ use crate::convert::{batched_shape, output, vectors, writable};
 use crate::errors::{IntoPy, ModelWarning};
 use crate::spec;
 use limbkin_core::algo::external::ExternalWrench;
-use limbkin_core::parse::urdf::UrdfOptions;
+use limbkin_core::parse::urdf::{UrdfLimits, UrdfOptions};
 use limbkin_core::{DhConvention, FrameId, JointKind, Model, Reference};
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods};
-use pyo3::exceptions::{PyKeyError, PyValueError};
+use pyo3::exceptions::{PyKeyError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyTuple};
+use pyo3::types::{PyBytes, PyDict, PyTuple};
 use std::ffi::CString;
 use std::path::PathBuf;
 
@@ -153,34 +153,45 @@ impl Wrenches {
 
 #[pymethods]
 impl Robot {
-    /// Robot.from_urdf(path, base=None, tip=None, strict=False)
+    /// Robot.from_urdf(path, base=None, tip=None, strict=False, limits=None)
     ///
     /// The chain `base → tip` of a URDF file (defaults: the root link, and the single leaf).
-    /// Doubtful inertias warn with `ModelWarning`; `strict=True` makes them `ModelError`.
+    /// Gravity is the URDF root's −z (9.81 m/s²) expressed in the base frame, the links
+    /// above the base at rest (joints at 0). Doubtful inertias of links the chain carries,
+    /// and revolute or prismatic joints without `<limit>` (loaded as unlimited), warn with
+    /// `ModelWarning`; `strict=True` makes them `ModelError` / `UrdfError`. `limits`: a dict
+    /// overriding some of `limbkin.URDF_LIMITS` (max_bytes, max_depth, max_nodes,
+    /// max_name_length, max_attribute_length); a document beyond one is a `UrdfError`
+    /// naming it.
     #[staticmethod]
-    #[pyo3(signature = (path, base=None, tip=None, strict=false))]
+    #[pyo3(signature = (path, base=None, tip=None, strict=false, limits=None))]
     fn from_urdf(
         py: Python<'_>,
         path: PathBuf,
         base: Option<String>,
         tip: Option<String>,
         strict: bool,
+        limits: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let model = Model::from_urdf_file(&path, &UrdfOptions { base, tip, strict }).py()?;
+        let options = urdf_options(base, tip, strict, limits)?;
+        let model = py.detach(|| Model::from_urdf_file(&path, &options)).py()?;
         Self::new(py, model, 1)
     }
 
-    /// Robot.from_urdf_string(xml, base=None, tip=None, strict=False): as `from_urdf`, from text.
+    /// Robot.from_urdf_string(xml, base=None, tip=None, strict=False, limits=None): as
+    /// `from_urdf`, from text.
     #[staticmethod]
-    #[pyo3(signature = (xml, base=None, tip=None, strict=false))]
+    #[pyo3(signature = (xml, base=None, tip=None, strict=false, limits=None))]
     fn from_urdf_string(
         py: Python<'_>,
         xml: &str,
         base: Option<String>,
         tip: Option<String>,
         strict: bool,
+        limits: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let model = Model::from_urdf_str(xml, &UrdfOptions { base, tip, strict }).py()?;
+        let options = urdf_options(base, tip, strict, limits)?;
+        let model = py.detach(|| Model::from_urdf_str(xml, &options)).py()?;
         Self::new(py, model, 1)
     }
 
@@ -493,4 +504,58 @@ impl Robot {
         }
         Ok(out)
     }
+}
+
+/// The names and defaults of the URDF input limits (`limbkin.URDF_LIMITS`).
+pub(crate) fn urdf_limits_table(limits: &UrdfLimits) -> [(&'static str, u64); 5] {
+    [
+        ("max_bytes", limits.max_bytes as u64),
+        ("max_depth", limits.max_depth as u64),
+        ("max_nodes", u64::from(limits.max_nodes)),
+        ("max_name_length", limits.max_name_length as u64),
+        ("max_attribute_length", limits.max_attribute_length as u64),
+    ]
+}
+
+/// `UrdfOptions` from the keyword arguments; `limits` keys checked by name.
+fn urdf_options(
+    base: Option<String>,
+    tip: Option<String>,
+    strict: bool,
+    limits: Option<&Bound<'_, PyDict>>,
+) -> PyResult<UrdfOptions> {
+    let mut l = UrdfLimits::default();
+    for (key, value) in limits.into_iter().flat_map(|d| d.iter()) {
+        let key: String = key
+            .extract()
+            .map_err(|_| PyTypeError::new_err("limits: keys must be strings"))?;
+        let known = urdf_limits_table(&l).map(|(name, _)| name);
+        if !known.contains(&key.as_str()) {
+            return Err(PyKeyError::new_err(format!(
+                "limits: unknown limit '{key}'; known: {}",
+                known.join(", ")
+            )));
+        }
+        let n: u64 = value
+            .extract()
+            .ok()
+            .filter(|_| !value.is_instance_of::<pyo3::types::PyBool>())
+            .ok_or_else(|| {
+                PyTypeError::new_err(format!("limits['{key}']: expected a non-negative integer"))
+            })?;
+        let too_big = || PyValueError::new_err(format!("limits['{key}']: {n} is too large"));
+        match key.as_str() {
+            "max_bytes" => l.max_bytes = usize::try_from(n).map_err(|_| too_big())?,
+            "max_depth" => l.max_depth = usize::try_from(n).map_err(|_| too_big())?,
+            "max_nodes" => l.max_nodes = u32::try_from(n).map_err(|_| too_big())?,
+            "max_name_length" => l.max_name_length = usize::try_from(n).map_err(|_| too_big())?,
+            _ => l.max_attribute_length = usize::try_from(n).map_err(|_| too_big())?,
+        }
+    }
+    Ok(UrdfOptions {
+        base,
+        tip,
+        strict,
+        limits: l,
+    })
 }

@@ -317,11 +317,14 @@ impl<T: Real, S: Storage> ChainBuilder<T, S> {
         push(&mut frames, tool_frame, "frames")?;
         let tool_frame = FrameId(frames.len() - 1);
 
-        // bodies: validate, warn, sum into the joint that carries them
+        // bodies: validate, warn, sum into the joint that carries them; a body on the base
+        // (parent 0) moves with nothing, so its doubtful inertia is not worth a warning
         let mut diagnostics = core::mem::replace(&mut self.diagnostics, List::empty());
         for (parent, link, inertia) in self.bodies.iter() {
             validate::inertia(link, inertia, |d| {
-                let _ = diagnostics.try_push(d);
+                if *parent > 0 {
+                    let _ = diagnostics.try_push(d);
+                }
             })?;
             if *parent > dof {
                 return invalid(Subject::Body(link.clone()), Problem::JointMissing(*parent));

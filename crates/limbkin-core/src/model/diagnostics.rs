@@ -15,6 +15,9 @@ pub enum DiagnosticKind {
     InertiaTriangleInequality,
     /// Zero rotational inertia with a non-zero mass.
     ZeroInertiaWithMass,
+    /// A revolute or prismatic joint without `<limit>` (the URDF spec requires one),
+    /// loaded as unlimited. Concerns a joint, not a link.
+    JointWithoutLimit,
 }
 
 impl DiagnosticKind {
@@ -28,7 +31,16 @@ impl DiagnosticKind {
                 "principal moments break the triangle inequality"
             }
             DiagnosticKind::ZeroInertiaWithMass => "zero rotational inertia with non-zero mass",
+            DiagnosticKind::JointWithoutLimit => {
+                "no <limit> (the URDF spec requires one for revolute and prismatic joints); \
+                 loaded as unlimited"
+            }
         }
+    }
+
+    /// Whether the diagnostic names a joint (else a link).
+    pub fn concerns_joint(&self) -> bool {
+        matches!(self, DiagnosticKind::JointWithoutLimit)
     }
 }
 
@@ -39,12 +51,17 @@ impl DiagnosticKind {
 pub struct Diagnostic {
     /// What is doubtful.
     pub kind: DiagnosticKind,
-    /// The link (or body) concerned.
+    /// The link (or body, or joint: [`DiagnosticKind::concerns_joint`]) concerned.
     pub link: Name,
 }
 
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "link {:?}: {}", self.link, self.kind.description())
+        let what = if self.kind.concerns_joint() {
+            "joint"
+        } else {
+            "link"
+        };
+        write!(f, "{what} {:?}: {}", self.link, self.kind.description())
     }
 }

@@ -109,20 +109,51 @@ pub(crate) fn joint<T: Real>(j: &Joint<T>, stored: bool) -> Result<()> {
 
 /// No two joints share a name.
 pub(crate) fn unique_joint_names<T: Real>(joints: &[Joint<T>]) -> Result<()> {
-    for (i, j) in joints.iter().enumerate() {
-        if joints[..i].iter().any(|o| o.name == j.name) {
-            return invalid(Subject::Joint(j.name.clone()), Problem::DuplicateName);
-        }
+    match first_repeated(joints, |j| j.name.as_str()) {
+        Some(i) => invalid(
+            Subject::Joint(joints[i].name.clone()),
+            Problem::DuplicateName,
+        ),
+        None => Ok(()),
     }
-    Ok(())
 }
+
+/// The first item (in order) whose name an earlier item has. Up to [`SCAN_UP_TO`] items
+/// (every fixed-capacity model) the plain pairwise scan, which allocates nothing; beyond,
+/// with `alloc`, a sort, O(n log n) (a URDF may have 10⁴ frames).
+fn first_repeated<X>(items: &[X], name: impl Fn(&X) -> &str) -> Option<usize> {
+    let scan = |items: &[X]| {
+        (0..items.len()).find(|&i| items[..i].iter().any(|o| name(o) == name(&items[i])))
+    };
+    if items.len() <= SCAN_UP_TO {
+        return scan(items);
+    }
+    #[cfg(feature = "alloc")]
+    {
+        let mut order: alloc::vec::Vec<usize> = (0..items.len()).collect();
+        order.sort_unstable_by(|&a, &b| name(&items[a]).cmp(name(&items[b])).then(a.cmp(&b)));
+        order
+            .windows(2)
+            .filter(|w| name(&items[w[0]]) == name(&items[w[1]]))
+            .map(|w| w[1])
+            .min()
+    }
+    #[cfg(not(feature = "alloc"))]
+    scan(items)
+}
+
+/// Up to this many names, duplicates are found by the pairwise scan (≤ 32,640 comparisons).
+const SCAN_UP_TO: usize = 256;
 
 /// Frames: unique names, parents in `0..=dof`, rigid placements.
 pub(crate) fn frames<T: Real>(frames: &[Frame<T>], dof: usize) -> Result<()> {
-    for (i, f) in frames.iter().enumerate() {
-        if frames[..i].iter().any(|o| o.name == f.name) {
-            return invalid(Subject::Frame(f.name.clone()), Problem::DuplicateName);
-        }
+    if let Some(i) = first_repeated(frames, |f| f.name.as_str()) {
+        return invalid(
+            Subject::Frame(frames[i].name.clone()),
+            Problem::DuplicateName,
+        );
+    }
+    for f in frames.iter() {
         if f.parent > dof {
             return invalid(
                 Subject::Frame(f.name.clone()),
@@ -207,6 +238,9 @@ pub(crate) fn stored_inertia<T: Real>(name: &Name, i: &Inertia<T>) -> Result<()>
 /// In strict mode, the first diagnostic becomes an error.
 pub(crate) fn strict(diagnostics: &[Diagnostic]) -> Result<()> {
     match diagnostics.first() {
+        Some(d) if d.kind.concerns_joint() => {
+            invalid(Subject::Joint(d.link.clone()), Problem::Strict(d.kind))
+        }
         Some(d) => invalid(Subject::Link(d.link.clone()), Problem::Strict(d.kind)),
         None => Ok(()),
     }

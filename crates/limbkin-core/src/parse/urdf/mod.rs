@@ -10,9 +10,11 @@
 
 use crate::error::{Error, Result};
 use crate::model::builder::ChainBuilder;
+use crate::model::diagnostics::{Diagnostic, DiagnosticKind};
 use crate::model::frame::FrameKind;
 use crate::model::joint::JointKind;
 use crate::model::limits::JointLimits;
+use crate::model::name::Name;
 use crate::model::Model;
 use crate::spatial::{inertia::Inertia, rotation::rpy_to_matrix, se3::SE3};
 use std::collections::HashMap;
@@ -22,6 +24,10 @@ use std::vec::Vec;
 
 use nalgebra::{Matrix3, Vector3};
 
+mod prepass;
+pub use prepass::UrdfLimits;
+use prepass::{prepare, Lines};
+
 /// Which chain to take out of a URDF, and how strictly to check it.
 #[derive(Clone, Debug, Default)]
 pub struct UrdfOptions {
@@ -29,11 +35,14 @@ pub struct UrdfOptions {
     pub base: Option<String>,
     /// Tip link (default: the single leaf below the base).
     pub tip: Option<String>,
-    /// Turn doubtful-inertia warnings into errors.
+    /// Turn warnings (doubtful inertias of links the chain carries, a revolute or
+    /// prismatic joint without `<limit>`) into errors.
     pub strict: bool,
+    /// Bounds on the document (size, nesting, nodes, name and attribute lengths).
+    pub limits: UrdfLimits,
 }
 
-fn urdf_err(message: impl Into<String>, element: Option<String>) -> Error {
+pub(super) fn urdf_err(message: impl Into<String>, element: Option<String>) -> Error {
     Error::Urdf {
         message: message.into(),
         element,
@@ -52,6 +61,20 @@ impl Model<f64> {
         options: &UrdfOptions,
     ) -> Result<Self> {
         let path = path.as_ref();
+        let size = std::fs::metadata(path)
+            .map_err(|e| urdf_err(format!("cannot read {}: {e}", path.display()), None))?
+            .len();
+        if size > options.limits.max_bytes as u64 {
+            return Err(urdf_err(
+                format!(
+                    "{} has {size} bytes, more than max_bytes = {} (a limit of UrdfLimits / \
+                     from_urdf(limits=...))",
+                    path.display(),
+                    options.limits.max_bytes
+                ),
+                None,
+            ));
+        }
         let xml = std::fs::read_to_string(path)
             .map_err(|e| urdf_err(format!("cannot read {}: {e}", path.display()), None))?;
         Self::from_urdf_str(&xml, options)
@@ -73,119 +96,13 @@ impl Model<f64> {
     /// assert!(model.joints()[0].limits.upper.is_infinite()); // continuous: one angle, no limits
     /// ```
     pub fn from_urdf_str(xml: &str, options: &UrdfOptions) -> Result<Self> {
-        let (kinematic_xml, lines) = strip_geometry(xml)?;
+        let prepared = prepare(xml, &options.limits)?;
         // urdf-rs is not panic-free on every malformed input; keep panics away from users
-        let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(&kinematic_xml))
+        let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(&prepared.xml))
             .map_err(|_| urdf_err("the URDF parser failed on this document", None))?
             .map_err(|e| urdf_err(format!("malformed URDF: {e}"), None))?;
-        build(&parsed, options).map_err(|e| with_line(e, &lines))
+        build(&parsed, &prepared, options).map_err(|e| with_line(e, &prepared.lines))
     }
-}
-
-/// Line of each `link "name"` / `joint "name"` element, for error messages.
-type Lines = HashMap<String, u32>;
-
-/// Checks the XML (errors carry line and column), records element lines, and removes the
-/// `visual`, `collision`, `material`, `gazebo` and `transmission` elements: kinematics and
-/// dynamics never read them, and urdf-rs rejects some vendor geometry (e.g. `<texture/>`).
-fn strip_geometry(xml: &str) -> Result<(String, Lines)> {
-    let doc = roxmltree::Document::parse(xml)
-        .map_err(|e| urdf_err(format!("malformed XML: {e}"), None))?;
-    let root = doc.root_element();
-    if root.tag_name().name() != "robot" {
-        let pos = doc.text_pos_at(root.range().start);
-        return Err(urdf_err(
-            format!(
-                "the root element is <{}>, expected <robot> (line {})",
-                root.tag_name().name(),
-                pos.row
-            ),
-            None,
-        ));
-    }
-    check_elements(&doc, root)?;
-    let mut lines = Lines::new();
-    let mut cut: Vec<std::ops::Range<usize>> = Vec::new();
-    for node in root.descendants().filter(|n| n.is_element()) {
-        let tag = node.tag_name().name();
-        if matches!(tag, "link" | "joint") && node.parent() == Some(root) {
-            if let Some(name) = node.attribute("name") {
-                lines.insert(
-                    format!("{tag} {name:?}"),
-                    doc.text_pos_at(node.range().start).row,
-                );
-            }
-        }
-        let drop = matches!(tag, "visual" | "collision" | "gazebo" | "transmission")
-            || (tag == "material" && node.parent() == Some(root));
-        if drop && !cut.last().is_some_and(|r| r.contains(&node.range().start)) {
-            cut.push(node.range());
-        }
-    }
-    let mut out = String::with_capacity(xml.len());
-    let mut at = 0;
-    for r in cut {
-        out.push_str(&xml[at..r.start]);
-        at = r.end;
-    }
-    out.push_str(&xml[at..]);
-    Ok((out, lines))
-}
-
-/// Structure checks urdf-rs would report without naming the element: every `link` and
-/// `joint` has a name; a joint has a type, `<parent link>` and `<child link>`; `origin`
-/// and `axis` vectors hold three numbers and a `mass` one.
-fn check_elements(doc: &roxmltree::Document<'_>, root: roxmltree::Node<'_, '_>) -> Result<()> {
-    for node in root.children().filter(|n| n.is_element()) {
-        let tag = node.tag_name().name();
-        if !matches!(tag, "link" | "joint") {
-            continue;
-        }
-        let line = doc.text_pos_at(node.range().start).row;
-        let name = node.attribute("name");
-        let element = || match name {
-            Some(n) => format!("{tag} {n:?} (line {line})"),
-            None => format!("{tag} (line {line})"),
-        };
-        let fail = |message: String| Err(urdf_err(message, Some(element())));
-        if name.is_none() {
-            return fail(format!("<{tag}> has no name"));
-        }
-        if tag == "joint" {
-            if node.attribute("type").is_none() {
-                return fail("<joint> has no type".into());
-            }
-            for role in ["parent", "child"] {
-                let has = node
-                    .children()
-                    .any(|c| c.has_tag_name(role) && c.attribute("link").is_some());
-                if !has {
-                    return fail(format!("<joint> has no <{role} link=\"…\"/>"));
-                }
-            }
-        }
-        for sub in node.descendants().filter(|n| n.is_element()) {
-            let checks: &[(&str, usize)] = match sub.tag_name().name() {
-                "origin" => &[("xyz", 3), ("rpy", 3)],
-                "axis" => &[("xyz", 3)],
-                "mass" => &[("value", 1)],
-                _ => &[],
-            };
-            for &(attr, count) in checks {
-                if let Some(text) = sub.attribute(attr) {
-                    let numbers: Vec<&str> = text.split_whitespace().collect();
-                    if numbers.len() != count || numbers.iter().any(|x| x.parse::<f64>().is_err()) {
-                        let at = doc.text_pos_at(sub.range().start).row;
-                        return fail(format!(
-                            "<{} {attr}=\"{text}\"> (line {at}) needs {count} number(s)",
-                            sub.tag_name().name()
-                        ));
-                    }
-                }
-            }
-        }
-    }
-    Ok(())
 }
 
 fn with_line(e: Error, lines: &Lines) -> Error {
@@ -220,6 +137,8 @@ struct Tree<'a> {
     link_index: HashMap<&'a str, usize>,
     /// For each link, the joint whose child it is.
     parent_joint: Vec<Option<usize>>,
+    /// For each link, that joint's parent link.
+    parent_link: Vec<Option<usize>>,
     children: Vec<Vec<usize>>,
 }
 
@@ -238,6 +157,7 @@ impl<'a> Tree<'a> {
             return Err(urdf_err("the robot has no link", None));
         }
         let mut parent_joint = vec![None; robot.links.len()];
+        let mut parent_link = vec![None; robot.links.len()];
         let mut children = vec![Vec::new(); robot.links.len()];
         let mut joint_names = HashMap::new();
         for (j, joint) in robot.joints.iter().enumerate() {
@@ -260,18 +180,16 @@ impl<'a> Tree<'a> {
                 ));
             }
             parent_joint[c] = Some(j);
+            parent_link[c] = Some(p);
             children[p].push(c);
         }
         Ok(Self {
             robot,
             link_index,
             parent_joint,
+            parent_link,
             children,
         })
-    }
-
-    fn parent_link(&self, link: usize) -> Option<usize> {
-        self.parent_joint[link].map(|j| self.link_index[self.robot.joints[j].parent.link.as_str()])
     }
 
     fn link(&self, name: &str, role: &str) -> Result<usize> {
@@ -287,20 +205,22 @@ impl<'a> Tree<'a> {
         })
     }
 
-    /// Pose of every link relative to the root with all joints at 0, visiting links
-    /// from the root (fails on cycles or a forest).
-    fn rest_poses(&self, root: usize) -> Result<Vec<SE3<f64>>> {
+    /// Pose of every link relative to the root with all joints at 0, and the links in an
+    /// order where each comes after its parent (fails on cycles or a forest).
+    fn rest_poses(&self, root: usize) -> Result<(Vec<SE3<f64>>, Vec<usize>)> {
         let mut poses: Vec<Option<SE3<f64>>> = vec![None; self.robot.links.len()];
         poses[root] = Some(SE3::identity());
+        let mut order = Vec::with_capacity(self.robot.links.len());
         let mut stack = vec![root];
         while let Some(l) = stack.pop() {
+            order.push(l);
             for &c in &self.children[l] {
                 let joint = &self.robot.joints[self.parent_joint[c].expect("child has a joint")];
                 poses[c] = Some(poses[l].expect("visited").compose(&pose(&joint.origin)));
                 stack.push(c);
             }
         }
-        poses
+        let poses = poses
             .into_iter()
             .enumerate()
             .map(|(i, p)| {
@@ -311,7 +231,8 @@ impl<'a> Tree<'a> {
                     )
                 })
             })
-            .collect()
+            .collect::<Result<_>>()?;
+        Ok((poses, order))
     }
 }
 
@@ -329,7 +250,11 @@ fn link_inertia(link: &urdf_rs::Link) -> Inertia<f64> {
     )
 }
 
-fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model<f64>> {
+fn build(
+    robot: &urdf_rs::Robot,
+    prepared: &prepass::Prepared,
+    options: &UrdfOptions,
+) -> Result<Model<f64>> {
     let tree = Tree::new(robot)?;
     let roots: Vec<usize> = (0..robot.links.len())
         .filter(|&l| tree.parent_joint[l].is_none())
@@ -345,7 +270,7 @@ fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model<f64>> {
             ));
         }
     };
-    let t0 = tree.rest_poses(root)?;
+    let (t0, root_first) = tree.rest_poses(root)?;
     let base = match &options.base {
         Some(name) => tree.link(name, "base")?,
         None => root,
@@ -397,14 +322,18 @@ fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model<f64>> {
                 ))
             }
         }
-        l = tree.parent_link(l).expect("a joint has a parent link");
+        l = tree.parent_link[l].expect("a joint has a parent link");
     }
     path.reverse();
     // chain joints: movable joints on the path; `chain_link[k]` is the link carried by joint k
     let mut chain_link = vec![base];
+    // gravity: the URDF root's -z (9.81 m/s²) in the base frame, the links above the base
+    // at their rest pose (every joint at 0), as Pinocchio has it for the same sub-chain
+    let gravity = t0[base].rotation.transpose() * Vector3::new(0.0, 0.0, -9.81);
     let mut b = ChainBuilder::new()
         .name(&robot.name)
         .base_name(&robot.links[base].name)
+        .gravity(gravity)
         .strict(options.strict);
     for &j in &path {
         let joint = &robot.joints[j];
@@ -428,18 +357,31 @@ fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model<f64>> {
         let parent_frame = *chain_link.last().expect("base is first");
         let placement = t0[parent_frame].inv_compose(&t0[child]);
         let lim = &joint.limit;
-        let (lower, upper) = match joint.joint_type {
-            urdf_rs::JointType::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
-            _ => (lim.lower, lim.upper),
-        };
-        b = b
-            .joint(&joint.name, kind, placement, axis)
-            .limits(JointLimits {
+        b = b.joint(&joint.name, kind, placement, axis);
+        if prepared.joints_without_limit.contains(&joint.name) {
+            // required by the URDF spec for revolute and prismatic joints: unlimited, said
+            if options.strict {
+                return Err(urdf_err(
+                    "a revolute or prismatic joint needs <limit> (URDF spec)",
+                    at(),
+                ));
+            }
+            b = b.limits(JointLimits::unbounded()).diagnostic(Diagnostic {
+                kind: DiagnosticKind::JointWithoutLimit,
+                link: Name::from(joint.name.as_str()),
+            });
+        } else {
+            let (lower, upper) = match joint.joint_type {
+                urdf_rs::JointType::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
+                _ => (lim.lower, lim.upper),
+            };
+            b = b.limits(JointLimits {
                 lower,
                 upper,
                 velocity: lim.velocity,
                 effort: lim.effort,
             });
+        }
         if let Some(d) = &joint.dynamics {
             b = b.dynamics(d.damping, d.friction);
         }
@@ -452,16 +394,17 @@ fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model<f64>> {
         .enumerate()
         .map(|(k, &l)| (l, k))
         .collect();
+    // parents before children, so each link's carrier is its own chain index or its
+    // parent's carrier: one pass, linear in the number of links
+    let mut carriers = vec![0usize; robot.links.len()];
+    for &li in &root_first {
+        carriers[li] = match chain_index.get(&li) {
+            Some(&k) => k,
+            None => tree.parent_link[li].map_or(0, |p| carriers[p]),
+        };
+    }
     for (li, link) in robot.links.iter().enumerate() {
-        let mut up = Some(li);
-        let mut carrier = 0;
-        while let Some(u) = up {
-            if let Some(&k) = chain_index.get(&u) {
-                carrier = k;
-                break;
-            }
-            up = tree.parent_link(u);
-        }
+        let carrier = carriers[li];
         let placement = t0[chain_link[carrier]].inv_compose(&t0[li]);
         if link.name != robot.links[base].name {
             b = b.frame_on(&link.name, carrier, placement, FrameKind::Link);
