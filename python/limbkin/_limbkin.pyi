@@ -29,6 +29,7 @@ __all__ = [
     "rotation_to_quaternion",
     "rpy_to_rotation",
     "quaternion_to_rotation",
+    "URDF_LIMITS",
 ]
 
 _Float64Array = npt.NDArray[np.float64]
