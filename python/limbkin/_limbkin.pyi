@@ -25,6 +25,7 @@ __all__ = [
     "SingularError",
     "ConvergenceError",
     "ModelWarning",
+    "SimulationError",
     "rotation_to_rpy",
     "rotation_to_quaternion",
     "rpy_to_rotation",
@@ -91,6 +92,9 @@ class SingularError(LimbkinError):
 
 class ConvergenceError(LimbkinError):
     """An iterative solver did not converge."""
+
+class SimulationError(LimbkinError):
+    """A simulation diverged: a state, acceleration or torque became non-finite."""
 
 class ModelWarning(UserWarning):
     """Doubtful but common model data (loaded anyway)."""
@@ -439,11 +443,15 @@ class Robot:
         kd: npt.ArrayLike | None = None,
         q_ref: npt.ArrayLike | None = None,
         qd_ref: npt.ArrayLike | None = None,
+        record_every: int = 1,
     ) -> _Trajectory:
-        """Integrates M q̈ + h = τ + τ_passive from (q0, qd0) to ``t_end`` in steps of ``dt``.
+        """Integrates M q̈ + h = τ + τ_passive from (q0, qd0) to ``t_end`` in steps of ``dt``
+        (the last step shorter when ``t_end`` is not a whole number of steps).
 
         ``torque``: None (zero), a number or (dof,) array (constant), ``f(t, q, qd)``,
-        "pd" or "computed_torque" (gains ``kp``, ``kd``, reference ``q_ref``, ``qd_ref``)."""
+        "pd" or "computed_torque" (gains ``kp``, ``kd``, reference ``q_ref``, ``qd_ref``;
+        for those two only). ``record_every=k``: keep the first sample, every k-th step and
+        the last. A state that becomes non-finite raises ``SimulationError``."""
 
     # -- analysis: what the Jacobian says (crates/limbkin-py/src/analysis.rs) -------------
     def singular_values(

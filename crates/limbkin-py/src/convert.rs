@@ -59,7 +59,12 @@ pub fn as_float_array<'py>(
     let arr = np.call_method1("asarray", (obj,))?;
     let kind: String = arr.getattr("dtype")?.getattr("kind")?.extract()?;
     match kind.as_str() {
-        "b" | "i" | "u" | "f" => {}
+        "i" | "u" | "f" => {}
+        "b" => {
+            return Err(PyTypeError::new_err(format!(
+                "{name}: expected real numbers, got booleans"
+            )))
+        }
         "c" => {
             return Err(PyTypeError::new_err(format!(
                 "{name}: complex values are not supported"

@@ -132,7 +132,8 @@ macro_rules! batched_methods {
         [$opt:ident: $ty:ty = None $(, $($more:tt)*)?] $($tail:tt)*
     ) => {
         $crate::declare::batched_methods!(@options
-            $decl $fx [$($opts)* ($opt: Option<&str> = None => $ty)] [$($($more)*)?] $($tail)*
+            $decl $fx [$($opts)* ($opt: Option<&::pyo3::Bound<'py, ::pyo3::PyAny>> = None => $ty)]
+            [$($($more)*)?] $($tail)*
         );
     };
     (@options $decl:tt $fx:tt [$($opts:tt)*]
@@ -350,10 +351,26 @@ pub(crate) trait ParseOption<A>: Sized {
     fn parse(robot: &Robot, value: A) -> PyResult<Self>;
 }
 
-/// `frame=None`: a frame name (`KeyError` with close matches if unknown); None: the tool frame.
-impl ParseOption<Option<&str>> for FrameId {
-    fn parse(robot: &Robot, value: Option<&str>) -> PyResult<Self> {
-        robot.frame(value)
+/// `frame=None`: a frame name (`KeyError` with close matches if unknown); None: the tool
+/// frame; anything else a `TypeError` naming `frame`.
+impl ParseOption<Option<&Bound<'_, PyAny>>> for FrameId {
+    fn parse(robot: &Robot, value: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        match value.filter(|v| !v.is_none()) {
+            None => robot.frame(None),
+            Some(v) => {
+                let name: String = v.extract().map_err(|_| {
+                    let kind = v
+                        .get_type()
+                        .name()
+                        .map(|n| n.to_string())
+                        .unwrap_or_default();
+                    pyo3::exceptions::PyTypeError::new_err(format!(
+                        "frame: expected a frame name (str) or None, got {kind}"
+                    ))
+                })?;
+                robot.frame(Some(&name))
+            }
+        }
     }
 }
 

@@ -5,7 +5,8 @@
 //! ├── UrdfError        the URDF cannot be read or holds no usable chain
 //! ├── ModelError       the model is invalid (validation, strict mode)
 //! ├── SingularError    a representation or matrix is singular here
-//! └── ConvergenceError an iterative solver did not converge
+//! ├── ConvergenceError an iterative solver did not converge
+//! └── SimulationError  a simulation diverged (a state became non-finite)
 //! ModelWarning(UserWarning)   doubtful but common model data
 //! ```
 //! Bad arguments raise the builtins users expect: `ValueError` (shape, NaN/inf, bad
@@ -41,6 +42,12 @@ create_exception!(
     ConvergenceError,
     LimbkinError,
     "An iterative solver did not converge."
+);
+create_exception!(
+    limbkin,
+    SimulationError,
+    LimbkinError,
+    "A simulation diverged: a state, acceleration or torque became non-finite."
 );
 create_exception!(
     limbkin,
@@ -87,6 +94,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ModelError", py.get_type::<ModelError>())?;
     m.add("SingularError", py.get_type::<SingularError>())?;
     m.add("ConvergenceError", py.get_type::<ConvergenceError>())?;
+    m.add("SimulationError", py.get_type::<SimulationError>())?;
     m.add("ModelWarning", py.get_type::<ModelWarning>())?;
     Ok(())
 }

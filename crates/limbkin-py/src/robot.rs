@@ -27,15 +27,21 @@ pub struct Robot {
     pub(crate) pool: WorkspacePool,
 }
 
-pub(crate) fn reference(s: &str) -> PyResult<Reference> {
-    match s.to_ascii_lowercase().as_str() {
+/// A reference-frame option, by its exact documented name (`argument` names it in errors).
+pub(crate) fn reference_named(argument: &str, s: &str) -> PyResult<Reference> {
+    match s {
         "local" => Ok(Reference::Local),
         "world" => Ok(Reference::World),
-        "local_world_aligned" | "lwa" => Ok(Reference::LocalWorldAligned),
+        "local_world_aligned" => Ok(Reference::LocalWorldAligned),
         _ => Err(PyValueError::new_err(format!(
-            "reference: expected \"local\", \"world\" or \"local_world_aligned\", got {s:?}"
+            "{argument}: expected \"local\", \"world\" or \"local_world_aligned\", got {s:?}"
         ))),
     }
+}
+
+/// The `reference=` option.
+pub(crate) fn reference(s: &str) -> PyResult<Reference> {
+    reference_named("reference", s)
 }
 
 impl Robot {
@@ -91,7 +97,7 @@ impl Robot {
         let Some(f_ext) = f_ext.filter(|f| !f.is_none()) else {
             return Ok(None);
         };
-        let r = reference(reference_name)?;
+        let r = reference_named("f_ext_reference", reference_name)?;
         let dict = f_ext.cast::<pyo3::types::PyDict>().map_err(|_| {
             pyo3::exceptions::PyTypeError::new_err(
                 "f_ext: expected a dict {frame name: wrench (6,) or (B, 6)}",
@@ -215,7 +221,7 @@ impl Robot {
     ) -> PyResult<Self> {
         let convention = match convention.to_ascii_lowercase().as_str() {
             "standard" => DhConvention::Standard,
-            "modified" | "craig" => DhConvention::Modified,
+            "modified" => DhConvention::Modified,
             other => {
                 return Err(PyValueError::new_err(format!(
                     "convention: expected \"standard\" or \"modified\", got {other:?}"
@@ -429,9 +435,25 @@ impl Robot {
     fn random_configuration<'py>(
         &self,
         py: Python<'py>,
-        n: Option<usize>,
+        n: Option<&Bound<'py, PyAny>>,
         seed: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let n = match n.filter(|n| !n.is_none()) {
+            None => None,
+            Some(v) => {
+                let count = (!v.is_instance_of::<pyo3::types::PyBool>())
+                    .then(|| v.extract::<i64>().ok())
+                    .flatten()
+                    .ok_or_else(|| {
+                        PyTypeError::new_err("n: expected an integer number of configurations")
+                    })?;
+                Some(usize::try_from(count).map_err(|_| {
+                    PyValueError::new_err(format!(
+                        "n: expected a number of configurations >= 0, got {count}"
+                    ))
+                })?)
+            }
+        };
         let pi = std::f64::consts::PI;
         // unbounded sides: [-pi, pi] when both are open, else a 2 pi wide range from the finite one
         let (lo, hi): (Vec<f64>, Vec<f64>) = self

@@ -1,10 +1,10 @@
 //! `Robot.simulate`: time integration with zero, constant, callable or built-in torques.
 
 use crate::convert::{fixed, vectors};
-use crate::errors::IntoPy;
+use crate::errors::{to_py_err, SimulationError};
 use crate::robot::Robot;
 use limbkin_core::algo::simulate::{
-    simulate, ComputedTorque, Integrator, PdController, Trajectory,
+    simulate_scheduled, ComputedTorque, Integrator, PdController, Schedule, Trajectory,
 };
 use limbkin_core::{Error, Workspace};
 use nalgebra::DVector;
@@ -47,15 +47,19 @@ fn gains(
 
 #[pymethods]
 impl Robot {
-    /// simulate(q0, qd0, t_end, dt, torque=None, method="rk4", kp=None, kd=None, q_ref=None, qd_ref=None)
+    /// simulate(q0, qd0, t_end, dt, torque=None, method="rk4", kp=None, kd=None, q_ref=None, qd_ref=None, record_every=1)
     ///
-    /// Integrates M q̈ + h = τ + τ_passive from (q0, qd0) to `t_end` in steps of `dt`.
-    /// `torque`: None (zero), a number or (dof,) array (constant), a callable
+    /// Integrates M q̈ + h = τ + τ_passive from (q0, qd0) to `t_end` in steps of `dt`; when
+    /// `t_end` is not a whole number of steps, the last step is shorter and ends exactly at
+    /// `t_end`. `torque`: None (zero), a number or (dof,) array (constant), a callable
     /// `f(t, q, qd) -> (dof,)`, "pd" (τ = kp (q_ref − q) + kd (qd_ref − qd)) or
-    /// "computed_torque" (τ = M (kp e + kd ė) + h). `method`: "rk4" or "semi_implicit_euler".
-    /// Returns a dict with `t` (S,), `q`, `qd`, `qdd`, `tau` (S, dof), S = steps + 1;
-    /// `tau` is the driving torque (without the passive part).
-    #[pyo3(signature = (q0, qd0, t_end, dt, torque=None, method="rk4", kp=None, kd=None, q_ref=None, qd_ref=None))]
+    /// "computed_torque" (τ = M (kp e + kd ė) + h); `kp`, `kd` (numbers or (dof,)),
+    /// `q_ref` (required) and `qd_ref` (default 0) are for those two only. `method`: "rk4"
+    /// or "semi_implicit_euler". `record_every=k` keeps the first sample, every k-th step
+    /// and the last (memory: samples kept, not steps). Returns a dict with `t` (S,), `q`,
+    /// `qd`, `qdd`, `tau` (S, dof); `tau` is the driving torque (without the passive
+    /// part). A state that becomes non-finite raises `SimulationError` with its time.
+    #[pyo3(signature = (q0, qd0, t_end, dt, torque=None, method="rk4", kp=None, kd=None, q_ref=None, qd_ref=None, record_every=1))]
     fn simulate<'py>(
         &self,
         py: Python<'py>,
@@ -69,35 +73,64 @@ impl Robot {
         kd: Option<&Bound<'py, PyAny>>,
         q_ref: Option<&Bound<'py, PyAny>>,
         qd_ref: Option<&Bound<'py, PyAny>>,
+        record_every: i64,
     ) -> PyResult<Bound<'py, PyDict>> {
         let n = self.model.dof();
         let integrator = match method {
             "rk4" => Integrator::Rk4,
-            "semi_implicit_euler" | "euler" => Integrator::SemiImplicitEuler,
+            "semi_implicit_euler" => Integrator::SemiImplicitEuler,
             other => {
                 return Err(PyValueError::new_err(format!(
                     "method: expected \"rk4\" or \"semi_implicit_euler\", got {other:?}"
                 )))
             }
         };
-        if !(dt.is_finite() && dt > 0.0 && t_end.is_finite() && t_end >= 0.0) {
-            return Err(PyValueError::new_err(
-                "dt must be > 0 and t_end >= 0, both finite",
-            ));
-        }
-        let steps_f = t_end / dt;
-        let steps = steps_f.round();
-        if (steps_f - steps).abs() > 1e-6 * steps.max(1.0) {
+        if !(dt.is_finite() && dt > 0.0) {
             return Err(PyValueError::new_err(format!(
-                "t_end / dt = {steps_f} is not a whole number of steps"
+                "dt: expected a finite step > 0, got {dt}"
             )));
         }
-        if steps > 1e8 {
+        if !(t_end.is_finite() && t_end >= 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "t_end: expected a finite time >= 0, got {t_end}"
+            )));
+        }
+        if record_every < 1 {
+            return Err(PyValueError::new_err(format!(
+                "record_every: expected an integer >= 1, got {record_every}"
+            )));
+        }
+        let every = usize::try_from(record_every).unwrap_or(usize::MAX);
+        // whole steps, then one shorter step to t_end (none when t_end is a multiple of dt
+        // up to rounding: 1e-9 of a step)
+        let ratio = t_end / dt;
+        let mut full = (ratio + 1e-9).floor();
+        let mut last = t_end - full * dt;
+        if last <= 1e-9 * dt {
+            last = 0.0;
+        }
+        if full > 1e8 {
             return Err(PyValueError::new_err(
                 "more than 1e8 steps: use a larger dt or a shorter t_end",
             ));
         }
-        let steps = steps as usize;
+        if full < 0.0 {
+            full = 0.0;
+        }
+        let full = full as usize;
+        let builtin = matches!(torque, Some(t) if t.is_instance_of::<PyString>());
+        if !builtin {
+            let given: Vec<&str> = [("kp", kp), ("kd", kd), ("q_ref", q_ref), ("qd_ref", qd_ref)]
+                .into_iter()
+                .filter_map(|(name, v)| v.map(|_| name))
+                .collect();
+            if !given.is_empty() {
+                return Err(PyValueError::new_err(format!(
+                    "{}: only for torque=\"pd\" or \"computed_torque\"",
+                    given.join(", ")
+                )));
+            }
+        }
         let q0v = vectors(q0, "q0", n)?;
         let qd0v = vectors(qd0, "qd0", n)?;
         if q0v.batch.is_some() || qd0v.batch.is_some() {
@@ -135,25 +168,10 @@ impl Robot {
                 })?),
             },
         };
-        let s = steps + 1;
-        let (mut t, mut q, mut qd, mut qdd, mut tau) = (
-            vec![0.0; s],
-            vec![0.0; s * n],
-            vec![0.0; s * n],
-            vec![0.0; s * n],
-            vec![0.0; s * n],
-        );
-        let out = Trajectory {
-            t: &mut t,
-            q: &mut q,
-            qd: &mut qd,
-            qdd: &mut qdd,
-            tau: &mut tau,
-        };
         let callback_error: RefCell<Option<PyErr>> = RefCell::new(None);
         let model = &self.model;
         let mut ws = Workspace::new(model);
-        let controller =
+        let mut controller =
             |time: f64, qs: &[f64], qds: &[f64], out_tau: &mut [f64]| -> limbkin_core::Result<()> {
                 match &mut drive {
                     Torque::Zero => out_tau.fill(0.0),
@@ -181,21 +199,64 @@ impl Robot {
                 }
                 Ok(())
             };
-        let r = simulate(
+        let plan = Schedule {
+            dt,
+            steps: full,
+            last_step: last,
+            record_every: every,
+        };
+        let s = plan.samples();
+        let (mut t, mut q, mut qd, mut qdd, mut tau) = (
+            vec![0.0; s],
+            vec![0.0; s * n],
+            vec![0.0; s * n],
+            vec![0.0; s * n],
+            vec![0.0; s * n],
+        );
+        // the last state the torque was asked for: where a divergence is reported
+        let last_seen: RefCell<(f64, Vec<f64>, Vec<f64>)> = RefCell::new((0.0, vec![], vec![]));
+        let r = simulate_scheduled(
             model,
             &mut ws,
             q0v.data(),
             qd0v.data(),
-            dt,
-            steps,
+            &plan,
             integrator,
-            controller,
-            out,
+            |time: f64, qs: &[f64], qds: &[f64], out_tau: &mut [f64]| {
+                {
+                    let mut seen = last_seen.borrow_mut();
+                    seen.0 = time;
+                    seen.1.clear();
+                    seen.1.extend_from_slice(qs);
+                    seen.2.clear();
+                    seen.2.extend_from_slice(qds);
+                }
+                controller(time, qs, qds, out_tau)
+            },
+            Trajectory {
+                t: &mut t,
+                q: &mut q,
+                qd: &mut qd,
+                qdd: &mut qdd,
+                tau: &mut tau,
+            },
         );
         if let Some(e) = callback_error.into_inner() {
             return Err(e);
         }
-        r.py()?;
+        if let Err(e) = r {
+            return Err(match e {
+                Error::NonFinite { argument, .. } => {
+                    let (time, qs, qds) = last_seen.into_inner();
+                    let what = argument.split(" (").next().unwrap_or(argument);
+                    SimulationError::new_err(format!(
+                        "the simulation diverged at t = {time}: {what} became non-finite at q = \
+                         {qs:?}, qd = {qds:?}; try a smaller dt, or gains suited to the arm's inertia"
+                    ))
+                }
+                other => to_py_err(other),
+            });
+        }
         let d = PyDict::new(py);
         d.set_item("t", PyArray1::from_vec(py, t))?;
         for (name, v) in [("q", q), ("qd", qd), ("qdd", qdd), ("tau", tau)] {

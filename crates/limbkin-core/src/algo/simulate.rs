@@ -39,6 +39,7 @@ pub use crate::control::joint_space::{ComputedTorque, PdController};
 /// (any [`Controller`], or a closure `(t, q, qd, tau_out) -> Result<()>`) plus the joints'
 /// passive forces (damping, friction, springs), writing every sample into `out`.
 /// Allocates nothing (the state and stages live in `ws.sim`).
+#[allow(clippy::too_many_arguments)]
 pub fn simulate<T: Real, S: Storage, C>(
     model: &Model<T, S>,
     ws: &mut Workspace<T, S>,
@@ -46,6 +47,61 @@ pub fn simulate<T: Real, S: Storage, C>(
     qd0: &[T],
     dt: T,
     steps: usize,
+    integrator: Integrator,
+    controller: C,
+    out: Trajectory<'_, T>,
+) -> Result<()>
+where
+    C: Controller<T, S>,
+{
+    let plan = Schedule {
+        dt,
+        steps,
+        last_step: T::zero(),
+        record_every: 1,
+    };
+    simulate_scheduled(model, ws, q0, qd0, &plan, integrator, controller, out)
+}
+
+/// The steps of a simulation and the samples it keeps: `steps` steps of `dt`, then one
+/// step of `last_step` when it is > 0 (a `t_end` that is not a whole number of steps);
+/// samples at step 0, every `record_every`-th step, and the last.
+#[derive(Clone, Copy, Debug)]
+pub struct Schedule<T> {
+    /// The step.
+    pub dt: T,
+    /// Whole steps of `dt`.
+    pub steps: usize,
+    /// A final, shorter step (0: none).
+    pub last_step: T,
+    /// Keep every `record_every`-th step's sample (≥ 1), and always the first and last.
+    pub record_every: usize,
+}
+
+impl<T: Real> Schedule<T> {
+    /// All steps, the last one included.
+    pub fn total_steps(&self) -> usize {
+        self.steps + usize::from(self.last_step > T::zero())
+    }
+
+    /// How many samples the schedule keeps (rows of the [`Trajectory`]).
+    pub fn samples(&self) -> usize {
+        let total = self.total_steps();
+        let every = self.record_every.max(1);
+        total / every + 1 + usize::from(total % every != 0)
+    }
+}
+
+/// [`simulate`] on a [`Schedule`]: a short last step, samples decimated by
+/// `record_every` (the trajectory holds [`Schedule::samples`] rows); the arithmetic of
+/// every step is that of [`simulate`]. Allocates nothing.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_scheduled<T: Real, S: Storage, C>(
+    model: &Model<T, S>,
+    ws: &mut Workspace<T, S>,
+    q0: &[T],
+    qd0: &[T],
+    plan: &Schedule<T>,
     integrator: Integrator,
     mut controller: C,
     out: Trajectory<'_, T>,
@@ -57,13 +113,19 @@ where
     crate::error::check_workspace(model, ws)?;
     check_vector("q0", q0, n)?;
     check_vector("qd0", qd0, n)?;
-    if !(dt.is_finite() && dt > T::zero()) {
+    if !(plan.dt.is_finite() && plan.dt > T::zero()) {
         return Err(Error::NonFinite {
             argument: "dt",
             index: 0,
         });
     }
-    let samples = steps + 1;
+    if !(plan.last_step.is_finite() && plan.last_step >= T::zero()) || plan.record_every == 0 {
+        return Err(Error::InvalidArgument {
+            argument: "schedule",
+            requirement: "last_step finite and >= 0, record_every >= 1",
+        });
+    }
+    let samples = plan.samples();
     for (name, len, want) in [
         ("t", out.t.len(), samples),
         ("q", out.q.len(), samples * n),
@@ -79,17 +141,7 @@ where
             });
         }
     }
-    integrate(
-        model,
-        ws,
-        q0,
-        qd0,
-        dt,
-        steps,
-        integrator,
-        &mut controller,
-        out,
-    )
+    integrate(model, ws, q0, qd0, plan, integrator, &mut controller, out)
 }
 
 /// `q̈ = FD(q, q̇, τ(t) + τ_passive)` into `aba.qdd`, the controller torque into `tau`.
@@ -122,17 +174,19 @@ fn acceleration<T: Real, S: Storage, C: Controller<T, S>>(
     Ok(())
 }
 
+#[allow(clippy::too_many_arguments)]
 fn integrate<T: Real, S: Storage, C: Controller<T, S>>(
     model: &Model<T, S>,
     ws: &mut Workspace<T, S>,
     q0: &[T],
     qd0: &[T],
-    dt: T,
-    steps: usize,
+    plan: &Schedule<T>,
     integrator: Integrator,
     controller: &mut C,
     out: Trajectory<'_, T>,
 ) -> Result<()> {
+    let (steps, total, every) = (plan.steps, plan.total_steps(), plan.record_every);
+    let mut row = 0;
     let n = model.dof();
     let (kin, aba, sim) = (&mut ws.kin, &mut ws.aba, &mut ws.sim);
     let q = sim.q.as_mut_slice();
@@ -150,16 +204,27 @@ fn integrate<T: Real, S: Storage, C: Controller<T, S>>(
         nalgebra::convert(2.0),
         nalgebra::convert(1.0 / 6.0),
     );
-    for k in 0..=steps {
-        let t = dt * nalgebra::convert::<f64, T>(k as f64);
+    let whole = |k: usize| plan.dt * nalgebra::convert::<f64, T>(k as f64);
+    for k in 0..=total {
+        // t_k = k dt, then the end of the short last step; the step from k is dt or it
+        let t = if k <= steps {
+            whole(k)
+        } else {
+            whole(steps) + plan.last_step
+        };
+        let dt = if k < steps { plan.dt } else { plan.last_step };
         // the sample: state, and the acceleration and torque there
         acceleration(model, kin, aba, passive, t, q, qd, tau, controller)?;
-        out.t[k] = t;
-        out.q[k * n..(k + 1) * n].copy_from_slice(q);
-        out.qd[k * n..(k + 1) * n].copy_from_slice(qd);
-        out.qdd[k * n..(k + 1) * n].copy_from_slice(aba.qdd.as_slice());
-        out.tau[k * n..(k + 1) * n].copy_from_slice(tau);
-        if k == steps {
+        if k % every == 0 || k == total {
+            let r = row * n..(row + 1) * n;
+            out.t[row] = t;
+            out.q[r.clone()].copy_from_slice(q);
+            out.qd[r.clone()].copy_from_slice(qd);
+            out.qdd[r.clone()].copy_from_slice(aba.qdd.as_slice());
+            out.tau[r].copy_from_slice(tau);
+            row += 1;
+        }
+        if k == total {
             break;
         }
         match integrator {
