@@ -93,7 +93,7 @@ def check_same(name: str, a: Any, b: Any) -> None:
         raise SystemExit(f"compare.py: {name}: limbkin and the reference differ by {err:.3g}")
 
 
-def robot_cases(rid: str, n: int, batch: int) -> Tuple[List[Case], Any, Dict[str, Any]]:
+def robot_cases(rid: str, n: int, batch: int) -> Tuple[List[Case], Any, Dict[str, Any], Loop]:
     entry = {e.id: e for e in CATALOG}[rid]
     chain = pinocchio_chain(entry)
     model, data, fid = chain.model, chain.data, chain.tip_fid
@@ -217,7 +217,7 @@ def robot_cases(rid: str, n: int, batch: int) -> Tuple[List[Case], Any, Dict[str
             c.dyn_loop = dyn_loops.get(c.name)
     info = {"dof": dof, "urdf": str(entry.urdf.relative_to(entry.urdf.parents[3])), "base": entry.base,
             "tip": entry.tip}
-    return cases, (entry.urdf, entry.tip, entry.base), info
+    return cases, (entry.urdf, entry.tip, entry.base), info, lambda: robot.fk_jacobian(QB)
 
 
 def _urdf_root(urdf: Path) -> str:
@@ -252,7 +252,7 @@ def main() -> None:
         "protocol": {"states": n, "batch": batch, "rounds": rounds}, "robots": {},
     }
     for rid in ROBOTS:
-        cases, (urdf, tip, base), info = robot_cases(rid, n, batch)
+        cases, (urdf, tip, base), info, fused = robot_cases(rid, n, batch)
         rust = {} if args.no_rust else rust_timings(urdf, tip, base)
         samples: Dict[Tuple[str, str], List[float]] = {}
         for c in cases:  # warm-up round, not counted (first-call costs, caches, page faults)
@@ -266,6 +266,8 @@ def main() -> None:
                                         ("batch_out", c.lk_batch_out, batch)]:
                     if fn is not None:
                         samples.setdefault((c.name, kind), []).append(mean_call_time(fn, calls))
+            samples.setdefault(("fk_jacobian", "batch"), []).append(
+                mean_call_time(fused, batch))
         med = {k: statistics.median(v) for k, v in samples.items()}
         rows = {}
         print(f"\n{rid} ({info['dof']} joints, tip {tip})")
@@ -287,8 +289,11 @@ def main() -> None:
                   + (f"{r:>10.3f} {b / r:>7.2f}" if r else f"{'':>10} {'':>7}"))
         fkj = min(med[("fk", "batch")], med[("fk", "batch_out")]) + min(
             med[("jacobian", "batch")], med[("jacobian", "batch_out")])
-        print(f"FK + Jacobian, batched: {fkj:.4f} µs per state = {1 / fkj:.2f} M states/s (target ≥ 10)")
+        fused = med[("fk_jacobian", "batch")]
+        print(f"FK + Jacobian, batched: two calls {fkj:.4f} µs per state = {1 / fkj:.2f} M states/s; "
+              f"fused fk_jacobian {fused:.4f} µs = {1 / fused:.2f} M states/s (target ≥ 10)")
         report["robots"][rid] = {**info, "algorithms": rows, "fk_plus_jacobian_batch_M_states_per_s": 1 / fkj,
+                                 "fk_jacobian_fused_batch_M_states_per_s": 1 / fused,
                                  "rust_single_thread_us": rust}
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(report, indent=1) + "\n")

@@ -241,6 +241,15 @@ class Robot:
     ) -> _Float64Array:
         """Frame Jacobian, rows ``[vx vy vz wx wy wz]``: (6, dof) or (B, 6, dof)."""
 
+    def fk_jacobian(
+        self,
+        q: npt.ArrayLike,
+        frame: str | None = None,
+        reference: _Reference = "local_world_aligned",
+    ) -> tuple[_Float64Array, _Float64Array]:
+        """``(fk(q, frame), jacobian(q, frame, reference))`` from one kinematics pass:
+        ((4, 4), (6, dof)) or ((B, 4, 4), (B, 6, dof)), bit for bit the separate calls."""
+
     def jacobian_dot(
         self,
         q: npt.ArrayLike,

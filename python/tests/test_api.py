@@ -894,3 +894,31 @@ def test_from_dh_strict_rejects_doubtful_inertia() -> None:
         limbkin.Robot.from_dh(rows, strict=True)
     with pytest.warns(limbkin.ModelWarning, match='link "link1"'):
         limbkin.Robot.from_dh(rows)
+
+
+# ------------------------------------------------------------------- fused kinematics
+
+
+@pytest.mark.parametrize("reference", OPTION_VALUES["reference"])
+@pytest.mark.parametrize("frame", OPTION_VALUES["frame"])
+def test_fk_jacobian_is_bit_for_bit_the_two_calls(panda: Robot, frame: Any, reference: str) -> None:
+    q = panda.random_configuration(600, seed=11)  # above the parallel threshold
+    for qs in (q[0], q[:5], q):
+        pose, jac = panda.fk_jacobian(qs, frame=frame, reference=reference)
+        assert np.array_equal(pose, panda.fk(qs, frame=frame))
+        assert np.array_equal(jac, panda.jacobian(qs, frame=frame, reference=reference))
+        assert pose.flags.c_contiguous and jac.flags.c_contiguous
+
+
+def test_fk_jacobian_rejects_what_the_single_calls_reject(panda: Robot) -> None:
+    q = np.zeros(panda.dof)
+    with pytest.raises(ValueError, match=r"q: expected shape \(7,\) or \(B, 7\), got \(6,\)"):
+        panda.fk_jacobian(np.zeros(6))
+    with pytest.raises(ValueError, match="q: NaN or inf at q\\[1, 2\\]"):
+        panda.fk_jacobian(np.where(np.arange(14).reshape(2, 7) == 9, np.nan, 0.0))
+    with pytest.raises(KeyError, match="nope"):
+        panda.fk_jacobian(q, frame="nope")
+    with pytest.raises(ValueError, match="reference: expected"):
+        panda.fk_jacobian(q, reference="lwa")
+    pose, jac = panda.fk_jacobian(np.zeros((0, 7)))
+    assert pose.shape == (0, 4, 4) and jac.shape == (0, 6, 7)

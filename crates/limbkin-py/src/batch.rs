@@ -145,3 +145,58 @@ where
         }
     })
 }
+
+/// [`run`] for an algorithm with two outputs per row (e.g. a pose and a Jacobian): `f`
+/// gets the row's slice of each; the same threading, workspaces and bit-identical rows.
+#[allow(clippy::too_many_arguments)]
+pub fn run2<F>(
+    py: Python<'_>,
+    model: &Model<f64>,
+    pool: &WorkspacePool,
+    rows: usize,
+    (out_a, stride_a): (&mut [f64], usize),
+    (out_b, stride_b): (&mut [f64], usize),
+    f: F,
+) -> limbkin_core::Result<()>
+where
+    F: Fn(
+            &Model<f64>,
+            &mut Workspace<f64>,
+            usize,
+            &mut [f64],
+            &mut [f64],
+        ) -> limbkin_core::Result<()>
+        + Sync,
+{
+    debug_assert!(out_a.len() == rows * stride_a && out_b.len() == rows * stride_b);
+    if rows == 0 || stride_a == 0 || stride_b == 0 {
+        return Ok(());
+    }
+    let serial = |ws: &mut Workspace<f64>, first: usize, a: &mut [f64], b: &mut [f64]| {
+        a.chunks_exact_mut(stride_a)
+            .zip(b.chunks_exact_mut(stride_b))
+            .enumerate()
+            .try_for_each(|(k, (ra, rb))| f(model, ws, first + k, ra, rb))
+    };
+    if rows == 1 {
+        return pool.with(model, |ws| serial(ws, 0, out_a, out_b));
+    }
+    py.detach(
+        || match (rows >= PARALLEL_THRESHOLD).then(thread_pool).flatten() {
+            Some(threads) => {
+                let tasks = threads.current_num_threads() * TASKS_PER_THREAD;
+                let per_task = rows.div_ceil(tasks).max(MIN_ROWS_PER_TASK);
+                threads.install(|| {
+                    out_a
+                        .par_chunks_mut(stride_a * per_task)
+                        .zip(out_b.par_chunks_mut(stride_b * per_task))
+                        .enumerate()
+                        .try_for_each(|(task, (a, b))| {
+                            serial(&mut Workspace::new(model), task * per_task, a, b)
+                        })
+                })
+            }
+            None => pool.with(model, |ws| serial(ws, 0, out_a, out_b)),
+        },
+    )
+}

@@ -8,6 +8,7 @@ mod convert;
 mod declare;
 mod dynamics;
 mod errors;
+mod kinematics;
 mod methods;
 mod robot;
 mod rotations;
