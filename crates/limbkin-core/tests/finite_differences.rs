@@ -213,3 +213,42 @@ fn analytic_jacobian_reports_the_rpy_singularity() {
     );
     assert!(analytic_jacobian(&model, &mut ws, &[0.3], model.tip()).is_ok());
 }
+
+#[test]
+fn frame_velocity_is_the_rate_of_the_pose_along_the_motion() {
+    // independent of J: d/dt M(q + t q̇) at t = 0 by central differences of the pose, then
+    // the twist of that derivative in each reference (matrices only)
+    use limbkin_core::algo::jacobian::frame_velocity;
+    for (name, model) in test_models() {
+        let mut ws = Workspace::new(&model);
+        let mut rng = Rng::new(13);
+        let frames = [model.tip(), FrameId(model.frames().len() / 2)];
+        for _ in 0..20 {
+            let q = rng.configuration(&model);
+            let qd = rng.vector(model.dof(), 2.0);
+            let at = |t: f64| -> Vec<f64> { q.iter().zip(&qd).map(|(a, b)| a + t * b).collect() };
+            for &frame in &frames {
+                let m = pose(&model, &mut ws, &q, frame);
+                let (plus, minus) = (
+                    pose(&model, &mut ws, &at(FD_STEP), frame),
+                    pose(&model, &mut ws, &at(-FD_STEP), frame),
+                );
+                let dr = (plus.rotation - minus.rotation) / (2.0 * FD_STEP);
+                let dp = (plus.translation - minus.translation) / (2.0 * FD_STEP);
+                for reference in REFERENCES {
+                    let want = twist_from_derivative(&m, &dr, &dp, reference);
+                    let v = frame_velocity(&model, &mut ws, &q, &qd, frame, reference).unwrap();
+                    let got = v.to_vector();
+                    for k in 0..6 {
+                        assert!(
+                            (got[k] - want[k]).abs() < FD_TOLERANCE * 10.0,
+                            "{name} {frame:?} {reference:?} row {k}: {} vs {}",
+                            got[k],
+                            want[k]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

@@ -314,27 +314,76 @@ fn rk4_conserves_energy_on_a_six_joint_arm() {
     assert!((run.t[steps] - 10.0).abs() < 1e-9);
 }
 
+/// Free response of m ẍ + b ẋ + k x = 0 from x(0) = x0, ẋ(0) = 0 (underdamped).
+fn free_response(m: f64, b: f64, k: f64, x0: f64, t: f64) -> (f64, f64) {
+    let (sigma, wd) = (b / (2.0 * m), (k / m - (b / (2.0 * m)).powi(2)).sqrt());
+    let e = (-sigma * t).exp();
+    let x = x0 * e * ((wd * t).cos() + sigma / wd * (wd * t).sin());
+    let v = -x0 * e * (sigma * sigma / wd + wd) * (wd * t).sin();
+    (x, v)
+}
+
 #[test]
 fn damping_dissipates_and_semi_implicit_euler_runs() {
-    let model = mass_spring_damper(1.0, 0.5, 20.0);
+    let (m, b, k, x0) = (1.0, 0.5, 20.0, 0.3);
+    let model = mass_spring_damper(m, b, k);
     let mut ws = Workspace::new(&model);
-    let steps = 5000;
-    let mut run = Run::new(steps, 1);
-    simulate(
-        &model,
-        &mut ws,
-        &[0.3],
-        &[0.0],
-        1e-3,
-        steps,
-        Integrator::SemiImplicitEuler,
-        zero_torque,
-        run.out(),
-    )
-    .unwrap();
-    let energy = |k: usize| 0.5 * run.qd[k] * run.qd[k] + 0.5 * 20.0 * run.q[k] * run.q[k];
-    assert!(energy(steps) < 0.2 * energy(0), "damping removes energy");
-    assert!(run.q.iter().all(|x| x.is_finite()));
+    let run_with = |ws: &mut Workspace<f64>, integrator, dt: f64, steps: usize| {
+        let mut run = Run::new(steps, 1);
+        simulate(
+            &model,
+            ws,
+            &[x0],
+            &[0.0],
+            dt,
+            steps,
+            integrator,
+            zero_torque,
+            run.out(),
+        )
+        .unwrap();
+        run
+    };
+    // semi-implicit Euler is first order: its error against the analytic solution halves
+    // with the step (a wrong sign or factor of the damper or spring would not converge)
+    let error = |run: &Run, steps: usize| {
+        (0..=steps)
+            .map(|i| (run.q[i] - free_response(m, b, k, x0, run.t[i]).0).abs())
+            .fold(0.0, f64::max)
+    };
+    let coarse = run_with(&mut ws, Integrator::SemiImplicitEuler, 2e-3, 2500);
+    let fine = run_with(&mut ws, Integrator::SemiImplicitEuler, 1e-3, 5000);
+    let (e_coarse, e_fine) = (error(&coarse, 2500), error(&fine, 5000));
+    assert!(e_fine < 5e-3 * x0, "semi-implicit Euler error {e_fine:e}");
+    let order = (e_coarse / e_fine).log2();
+    assert!(
+        (order - 1.0).abs() < 0.2,
+        "observed order {order} ({e_coarse:e} → {e_fine:e})"
+    );
+    // RK4 follows the analytic solution closely, positions and velocities
+    let rk4 = run_with(&mut ws, Integrator::Rk4, 1e-3, 5000);
+    for i in (0..=5000).step_by(50) {
+        let (x, v) = free_response(m, b, k, x0, rk4.t[i]);
+        assert!(
+            (rk4.q[i] - x).abs() < 1e-9 && (rk4.qd[i] - v).abs() < 1e-8,
+            "t = {}",
+            rk4.t[i]
+        );
+    }
+    // the energy lost equals the work of the damper, ∫ b ẋ² dt (trapezoid on RK4 samples)
+    let energy = |r: &Run, i: usize| 0.5 * m * r.qd[i] * r.qd[i] + 0.5 * k * r.q[i] * r.q[i];
+    let dissipated: f64 = (0..5000)
+        .map(|i| 0.5e-3 * b * (rk4.qd[i].powi(2) + rk4.qd[i + 1].powi(2)))
+        .sum();
+    let lost = energy(&rk4, 0) - energy(&rk4, 5000);
+    assert!(
+        lost > 0.9 * energy(&rk4, 0),
+        "5 s at ζ = 0.056 removes most energy"
+    );
+    assert!(
+        (lost - dissipated).abs() < 1e-6 * energy(&rk4, 0),
+        "{lost} vs {dissipated}"
+    );
 }
 
 #[test]
@@ -348,9 +397,12 @@ fn pd_and_computed_torque_controllers_reach_the_set_point() {
         q_ref: q_ref.clone(),
         qd_ref: DVector::zeros(n),
     };
-    let mut ct = ComputedTorque::new(&model, pd.clone(), DVector::zeros(n));
     let mut ws = Workspace::new(&model);
     let steps = 3000;
+
+    // computed torque: q̈ = kp e + kd ė exactly, so e(t) follows the closed-loop ODE
+    // ë + 20 ė + 100 e = 0 (critically damped, ω = 10): e(t) = e0 (1 + 10 t) e^(−10 t)
+    let mut ct = ComputedTorque::new(&model, pd.clone(), DVector::zeros(n));
     let mut run = Run::new(steps, n);
     let controller = |_: f64, q: &[f64], qd: &[f64], tau: &mut [f64]| ct.torque(&model, q, qd, tau);
     simulate(
@@ -365,18 +417,69 @@ fn pd_and_computed_torque_controllers_reach_the_set_point() {
         run.out(),
     )
     .unwrap();
-    let last = DVector::from_column_slice(&run.q[steps * n..]);
-    assert!(
-        (last - &q_ref).amax() < 1e-3,
-        "computed torque converges (critically damped, 3 s)"
-    );
+    for k in [100, 500, 1000, 3000] {
+        let t = run.t[k];
+        for i in 0..n {
+            let e = (q_ref[i] - 0.0) * (1.0 + 10.0 * t) * (-10.0 * t).exp();
+            let got = q_ref[i] - run.q[k * n + i];
+            assert!(
+                (got - e).abs() < 1e-8,
+                "CT joint {i} at t = {t}: e = {got}, want {e}"
+            );
+        }
+    }
     // the recorded torques are the controller's
-    let mut ws2 = Workspace::new(&model);
-    let mut check = ComputedTorque::new(&model, pd, DVector::zeros(n));
+    let mut check = ComputedTorque::new(&model, pd.clone(), DVector::zeros(n));
     let mut tau = [0.0; 6];
     check
         .torque(&model, &run.q[n..2 * n], &run.qd[n..2 * n], &mut tau)
         .unwrap();
     assert_eq!(&tau[..], &run.tau[n..2 * n]);
-    let _ = &mut ws2;
+
+    // PD without gravity compensation: settles where kp (q_ref − q) = g(q), q̇ = 0 (a wrong
+    // sign of kp or kd would diverge or settle elsewhere). Gains scaled by M's diagonal at
+    // q_ref (ω ≈ 10 rad/s per joint): the same 100 / 20 on the PUMA's light wrist would be
+    // far too stiff for 1 ms steps.
+    let m_ref = crba(&model, &mut ws, q_ref.as_slice()).unwrap().diagonal();
+    let pd_controller = PdController {
+        kp: m_ref.map(|m| 100.0 * m),
+        kd: m_ref.map(|m| 20.0 * m),
+        ..pd.clone()
+    };
+    let kp = pd_controller.kp.clone();
+    let mut pd_run = Run::new(6_000, n);
+    let control = |_: f64, q: &[f64], qd: &[f64], tau: &mut [f64]| {
+        pd_controller.torque(q, qd, tau);
+        Ok(())
+    };
+    simulate(
+        &model,
+        &mut ws,
+        &[0.0; 6],
+        &[0.0; 6],
+        1e-3,
+        6_000,
+        Integrator::Rk4,
+        control,
+        pd_run.out(),
+    )
+    .unwrap();
+    let q_end = &pd_run.q[6_000 * n..];
+    let qd_end = &pd_run.qd[6_000 * n..];
+    let g = gravity_torques(&model, &mut ws, q_end).unwrap().clone();
+    for i in 0..n {
+        let spring = kp[i] * (q_ref[i] - q_end[i]);
+        assert!(
+            (spring - g[i]).abs() < 1e-6,
+            "joint {i}: kp e = {spring}, g = {}",
+            g[i]
+        );
+        assert!(
+            qd_end[i].abs() < 1e-6,
+            "joint {i} still moving: {}",
+            qd_end[i]
+        );
+    }
+    // and the steady-state error is real (gravity pulls joints 2 and 3 off the set point)
+    assert!((q_end[1] - q_ref[1]).abs() > 1e-3, "{q_end:?}");
 }

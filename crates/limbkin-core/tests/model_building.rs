@@ -272,6 +272,7 @@ fn dh_base_must_be_rigid_and_is_named_in_the_error() {
 
 #[test]
 fn consistency_check_rejects_corrupted_models_and_accepts_good_ones() {
+    use limbkin_core::Problem;
     let mut good = panda();
     assert!(good.check_consistency().is_ok());
     assert_eq!(good, panda());
@@ -279,6 +280,74 @@ fn consistency_check_rejects_corrupted_models_and_accepts_good_ones() {
         good.joint_index("nope"),
         Err(Error::UnknownJoint { .. })
     ));
+    // a model that did not come from the builder: its serialized form, corrupted one field
+    // at a time, deserializes (serde does not validate) and must then fail the check
+    let value = serde_json::to_value(panda()).expect("serialize");
+    let untouched: Model<f64> = serde_json::from_value(value.clone()).expect("deserialize");
+    assert_eq!(untouched, panda());
+    type Corruption = fn(&mut serde_json::Value);
+    let cases: [(&str, Corruption, fn(&Problem) -> bool); 9] = [
+        (
+            "axis not unit",
+            |v| v["joints"][2]["axis"] = serde_json::json!([0.0, 0.0, 2.0]),
+            |p| matches!(p, Problem::AxisNotUnit),
+        ),
+        (
+            "axis zero",
+            |v| v["joints"][0]["axis"] = serde_json::json!([0.0, 0.0, 0.0]),
+            |p| matches!(p, Problem::ZeroAxis | Problem::AxisNotUnit),
+        ),
+        (
+            "lower above upper",
+            |v| v["joints"][1]["limits"]["lower"] = serde_json::json!(5.0),
+            |p| matches!(p, Problem::LowerAboveUpper),
+        ),
+        (
+            "negative mass",
+            |v| v["joints"][3]["inertia"]["mass"] = serde_json::json!(-1.0),
+            |p| matches!(p, Problem::NegativeMass | Problem::InvalidInertia),
+        ),
+        (
+            "frame parent past the last joint",
+            |v| v["frames"][3]["parent"] = serde_json::json!(99),
+            |p| matches!(p, Problem::ParentMissing { parent: 99, .. }),
+        ),
+        (
+            "duplicate joint name",
+            |v| v["joints"][4]["name"] = v["joints"][1]["name"].clone(),
+            |p| matches!(p, Problem::DuplicateName),
+        ),
+        (
+            "tip frame out of range",
+            |v| v["tip_link"] = serde_json::json!(100_000),
+            |p| matches!(p, Problem::TipOutOfRange),
+        ),
+        (
+            "placement not a rotation",
+            |v| v["joints"][2]["placement"]["rotation"][0] = serde_json::json!(3.0),
+            |p| matches!(p, Problem::NotARotation),
+        ),
+        (
+            "negative damping",
+            |v| v["joints"][0]["damping"] = serde_json::json!(-0.5),
+            |p| matches!(p, Problem::NegativeOrNonFinite(_)),
+        ),
+    ];
+    for (what, corrupt, expected) in cases {
+        let mut v = value.clone();
+        corrupt(&mut v);
+        assert_ne!(v, value, "{what}: the corruption must change the model");
+        let mut model: Model<f64> = match serde_json::from_value(v) {
+            Ok(m) => m,
+            Err(e) => {
+                panic!("{what}: serde refused it ({e}); the test must reach check_consistency")
+            }
+        };
+        match model.check_consistency() {
+            Err(Error::InvalidModel(e)) => assert!(expected(&e.problem), "{what}: {e}"),
+            other => panic!("{what}: expected an invalid-model error, got {other:?}"),
+        }
+    }
 }
 
 #[test]
