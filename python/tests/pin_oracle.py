@@ -196,11 +196,16 @@ def build_full_model(entry: RobotEntry) -> pin.Model:
     return pin.buildModelFromUrdf(str(entry.urdf))
 
 
-def chain_joint_ids(model: pin.Model, entry: RobotEntry) -> list[int]:
-    """Movable joints of ``model`` on the chain base -> tip, base -> tip order."""
-    path = chain_frames(model, entry.base, entry.tip)
+def path_joint_ids(model: pin.Model, base: str, tip: str) -> list[int]:
+    """Movable joints of ``model`` on the chain ``base -> tip``, base -> tip order."""
+    path = chain_frames(model, base, tip)
     frames = [model.frames[f] for f in path]
     return [int(f.parentJoint) for f in frames if f.type == pin.FrameType.JOINT]
+
+
+def chain_joint_ids(model: pin.Model, entry: RobotEntry) -> list[int]:
+    """Movable joints of ``model`` on the chain of ``entry``, base -> tip order."""
+    return path_joint_ids(model, entry.base, entry.tip)
 
 
 _JOINT_SUFFIX = "@joint"
@@ -227,8 +232,17 @@ def _rename_joints_named_like_links(model: pin.Model) -> None:
 @functools.cache
 def pinocchio_chain(entry: RobotEntry) -> PinChain:
     """Oracle for ``entry`` (cached: treat the returned ``data`` as scratch space)."""
-    full = build_full_model(entry)
-    keep = chain_joint_ids(full, entry)
+    return reduced_chain(build_full_model(entry), entry.base, entry.tip)
+
+
+def reduced_chain(full: pin.Model, base: str, tip: str) -> PinChain:
+    """Oracle for the chain ``base -> tip`` of the fixed-base model ``full`` (not modified).
+
+    Every joint off the chain (above the base, in side branches, below the tip) is locked
+    at ``pin.neutral`` (0, continuous: angle 0), as limbkin freezes it.
+    """
+    full = pin.Model(full)
+    keep = path_joint_ids(full, base, tip)
     names = [str(full.names[j]) for j in keep]
     lock = [j for j in range(1, full.njoints) if j not in keep]
     _rename_joints_named_like_links(full)
@@ -239,8 +253,8 @@ def pinocchio_chain(entry: RobotEntry) -> PinChain:
     assert [model.names[j] for j in joint_ids] == names
     assert all(model.joints[j].nv == 1 for j in joint_ids), "chain joints must be 1-dof"
     assert model.nv == len(joint_ids)
-    tip, base = frame_id(model, entry.tip), frame_id(model, entry.base)
-    return PinChain(model, model.createData(), tip, base, joint_ids)
+    tip_fid, base_fid = frame_id(model, tip), frame_id(model, base)
+    return PinChain(model, model.createData(), tip_fid, base_fid, joint_ids)
 
 
 def random_q(chain: PinChain, n: int, seed: int) -> tuple[Array, Array, Array]:

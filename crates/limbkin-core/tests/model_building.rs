@@ -286,7 +286,8 @@ fn consistency_check_rejects_corrupted_models_and_accepts_good_ones() {
     let untouched: Model<f64> = serde_json::from_value(value.clone()).expect("deserialize");
     assert_eq!(untouched, panda());
     type Corruption = fn(&mut serde_json::Value);
-    let cases: [(&str, Corruption, fn(&Problem) -> bool); 9] = [
+    type Expected = fn(&Problem) -> bool;
+    let cases: [(&str, Corruption, Expected); 9] = [
         (
             "axis not unit",
             |v| v["joints"][2]["axis"] = serde_json::json!([0.0, 0.0, 2.0]),
