@@ -1,10 +1,88 @@
 //! Running one algorithm over a batch of states: GIL released, rayon above a threshold,
 //! each row computed by exactly the code of a single call (so results are bit-identical).
 
-use limbkin_core::{Model, Workspace};
+use crate::errors::to_py_err;
+use limbkin_core::{Error, Model, Workspace};
 use pyo3::prelude::*;
 use rayon::prelude::*;
-use std::sync::{Arc, Mutex};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::Duration;
+
+/// From this many rows a batch runs interruptibly ([`interruptible`]): at ~0.1–1 µs a row,
+/// smaller batches end before a Ctrl-C could matter, and skip the watcher thread.
+const INTERRUPTIBLE_FROM: usize = 16_384;
+/// How often a waiting interruptible call looks for a pending signal (Ctrl-C).
+const SIGNAL_POLL: Duration = Duration::from_millis(20);
+
+/// The error a row returns once the call is cancelled (never seen by users: the call
+/// returns the signal's exception instead).
+fn cancelled() -> Error {
+    Error::InvalidArgument {
+        argument: "the call",
+        requirement: "not interrupted",
+    }
+}
+
+/// Runs `work` with the GIL released on a worker thread while the calling thread waits,
+/// looking for pending signals every [`SIGNAL_POLL`]. On one (Ctrl-C: `KeyboardInterrupt`,
+/// or whatever the signal handler raises) it sets the flag `work` polls (each row checks
+/// it first), waits for the worker to stop and returns that exception: nothing partial is
+/// returned. Without a signal, the result of `work`, with no added latency (the worker
+/// wakes the waiting thread when done).
+pub fn interruptible<R: Send>(
+    py: Python<'_>,
+    work: impl FnOnce(&AtomicBool) -> limbkin_core::Result<R> + Send,
+) -> PyResult<R> {
+    let cancel = AtomicBool::new(false);
+    let finished = (Mutex::new(false), Condvar::new());
+    std::thread::scope(|s| {
+        let (cancel, finished) = (&cancel, &finished);
+        let worker = s.spawn(move || {
+            let r = work(cancel);
+            if let Ok(mut done) = finished.0.lock() {
+                *done = true;
+            }
+            finished.1.notify_all();
+            r
+        });
+        // wait for the worker, a poll period at a time (GIL released), looking for signals
+        let wait = || -> bool {
+            let Ok(done) = finished.0.lock() else {
+                return true;
+            };
+            match finished
+                .1
+                .wait_timeout_while(done, SIGNAL_POLL, |done| !*done)
+            {
+                Ok((done, _)) => *done,
+                Err(_) => true,
+            }
+        };
+        while !py.detach(wait) {
+            if let Err(signal) = py.check_signals() {
+                cancel.store(true, Ordering::Relaxed);
+                let _ = py.detach(|| worker.join());
+                return Err(signal);
+            }
+        }
+        match py.detach(|| worker.join()) {
+            Ok(r) => r.map_err(to_py_err),
+            Err(_) => Err(pyo3::exceptions::PyRuntimeError::new_err(
+                "a limbkin worker thread panicked",
+            )),
+        }
+    })
+}
+
+/// Whether `cancel` is set: the row returns [`cancelled`].
+fn check(cancel: &AtomicBool) -> limbkin_core::Result<()> {
+    if cancel.load(Ordering::Relaxed) {
+        Err(cancelled())
+    } else {
+        Ok(())
+    }
+}
 
 /// Below this many rows one thread does the work (spawning costs more than it saves).
 const PARALLEL_THRESHOLD: usize = 256;
@@ -56,7 +134,8 @@ fn thread_pool() -> Option<Arc<rayon::ThreadPool>> {
     Some(pool)
 }
 
-/// Fills `out` (rows of `stride` values) with `f(model, ws, row, out_row)` for `rows` rows.
+/// Fills `out` (rows of `stride` values) with `f(model, ws, row, out_row)` for `rows` rows;
+/// from [`INTERRUPTIBLE_FROM`] rows, interruptible by Ctrl-C.
 pub fn run<F>(
     py: Python<'_>,
     model: &Model<f64>,
@@ -65,21 +144,27 @@ pub fn run<F>(
     out: &mut [f64],
     stride: usize,
     f: F,
-) -> limbkin_core::Result<()>
+) -> PyResult<()>
 where
     F: Fn(&Model<f64>, &mut Workspace<f64>, usize, &mut [f64]) -> limbkin_core::Result<()> + Sync,
 {
     debug_assert_eq!(out.len(), rows * stride);
     if rows <= 1 {
-        return pool.with(model, |ws| {
-            (0..rows).try_for_each(|i| f(model, ws, i, &mut out[i * stride..(i + 1) * stride]))
-        });
+        return pool
+            .with(model, |ws| {
+                (0..rows).try_for_each(|i| f(model, ws, i, &mut out[i * stride..(i + 1) * stride]))
+            })
+            .map_err(to_py_err);
     }
-    py.detach(|| {
+    let mut work = |cancel: &AtomicBool| {
         let parallel = if rows < PARALLEL_THRESHOLD || stride == 0 {
             None
         } else {
             thread_pool()
+        };
+        let row = |ws: &mut Workspace<f64>, i: usize, out_row: &mut [f64]| {
+            check(cancel)?;
+            f(model, ws, i, out_row)
         };
         if let Some(threads) = parallel {
             // a few tasks per thread (load balance on a shared machine), each with one
@@ -95,30 +180,36 @@ where
                         chunk
                             .chunks_exact_mut(stride)
                             .enumerate()
-                            .try_for_each(|(k, row)| f(model, &mut ws, first + k, row))
+                            .try_for_each(|(k, out_row)| row(&mut ws, first + k, out_row))
                     })
             })
         } else {
             pool.with(model, |ws| {
                 out.chunks_mut(stride.max(1))
                     .enumerate()
-                    .try_for_each(|(i, row)| f(model, ws, i, row))
+                    .try_for_each(|(i, out_row)| row(ws, i, out_row))
             })
         }
-    })
+    };
+    if rows >= INTERRUPTIBLE_FROM {
+        interruptible(py, work)
+    } else {
+        py.detach(move || work(&AtomicBool::new(false)))
+            .map_err(to_py_err)
+    }
 }
 
 /// Fills `out` (rows of `stride` values) with `f(row, out_row)` for solves that own their
 /// scratch (IK: one solve costs tens of µs, so rayon splits from `parallel_from` rows, one
-/// row per task at least); GIL released. As in [`run`], each row is computed by exactly the
-/// code of a single call.
+/// row per task at least); GIL released, interruptible by Ctrl-C from `parallel_from`
+/// rows. As in [`run`], each row is computed by exactly the code of a single call.
 pub fn run_solves<F>(
     py: Python<'_>,
     out: &mut [f64],
     stride: usize,
     parallel_from: usize,
     f: F,
-) -> limbkin_core::Result<()>
+) -> PyResult<()>
 where
     F: Fn(usize, &mut [f64]) -> limbkin_core::Result<()> + Sync,
 {
@@ -126,28 +217,39 @@ where
         return Ok(());
     }
     let rows = out.len() / stride;
-    py.detach(|| {
+    let mut work = |cancel: &AtomicBool| {
         let parallel = if rows < parallel_from.max(2) {
             None
         } else {
             thread_pool()
         };
+        let row = |i: usize, out_row: &mut [f64]| {
+            check(cancel)?;
+            f(i, out_row)
+        };
         match parallel {
             Some(threads) => threads.install(|| {
                 out.par_chunks_mut(stride)
                     .enumerate()
-                    .try_for_each(|(i, row)| f(i, row))
+                    .try_for_each(|(i, r)| row(i, r))
             }),
             None => out
                 .chunks_mut(stride)
                 .enumerate()
-                .try_for_each(|(i, row)| f(i, row)),
+                .try_for_each(|(i, r)| row(i, r)),
         }
-    })
+    };
+    if rows >= parallel_from.max(2) {
+        interruptible(py, work)
+    } else {
+        py.detach(move || work(&AtomicBool::new(false)))
+            .map_err(to_py_err)
+    }
 }
 
 /// [`run`] for an algorithm with two outputs per row (e.g. a pose and a Jacobian): `f`
-/// gets the row's slice of each; the same threading, workspaces and bit-identical rows.
+/// gets the row's slice of each; the same threading, workspaces, interruption and
+/// bit-identical rows.
 #[allow(clippy::too_many_arguments)]
 pub fn run2<F>(
     py: Python<'_>,
@@ -157,7 +259,7 @@ pub fn run2<F>(
     (out_a, stride_a): (&mut [f64], usize),
     (out_b, stride_b): (&mut [f64], usize),
     f: F,
-) -> limbkin_core::Result<()>
+) -> PyResult<()>
 where
     F: Fn(
             &Model<f64>,
@@ -172,17 +274,27 @@ where
     if rows == 0 || stride_a == 0 || stride_b == 0 {
         return Ok(());
     }
-    let serial = |ws: &mut Workspace<f64>, first: usize, a: &mut [f64], b: &mut [f64]| {
+    let serial = |cancel: &AtomicBool,
+                  ws: &mut Workspace<f64>,
+                  first: usize,
+                  a: &mut [f64],
+                  b: &mut [f64]| {
         a.chunks_exact_mut(stride_a)
             .zip(b.chunks_exact_mut(stride_b))
             .enumerate()
-            .try_for_each(|(k, (ra, rb))| f(model, ws, first + k, ra, rb))
+            .try_for_each(|(k, (ra, rb))| {
+                check(cancel)?;
+                f(model, ws, first + k, ra, rb)
+            })
     };
     if rows == 1 {
-        return pool.with(model, |ws| serial(ws, 0, out_a, out_b));
+        let never = AtomicBool::new(false);
+        return pool
+            .with(model, |ws| serial(&never, ws, 0, out_a, out_b))
+            .map_err(to_py_err);
     }
-    py.detach(
-        || match (rows >= PARALLEL_THRESHOLD).then(thread_pool).flatten() {
+    let mut work =
+        |cancel: &AtomicBool| match (rows >= PARALLEL_THRESHOLD).then(thread_pool).flatten() {
             Some(threads) => {
                 let tasks = threads.current_num_threads() * TASKS_PER_THREAD;
                 let per_task = rows.div_ceil(tasks).max(MIN_ROWS_PER_TASK);
@@ -192,11 +304,16 @@ where
                         .zip(out_b.par_chunks_mut(stride_b * per_task))
                         .enumerate()
                         .try_for_each(|(task, (a, b))| {
-                            serial(&mut Workspace::new(model), task * per_task, a, b)
+                            serial(cancel, &mut Workspace::new(model), task * per_task, a, b)
                         })
                 })
             }
-            None => pool.with(model, |ws| serial(ws, 0, out_a, out_b)),
-        },
-    )
+            None => pool.with(model, |ws| serial(cancel, ws, 0, out_a, out_b)),
+        };
+    if rows >= INTERRUPTIBLE_FROM {
+        interruptible(py, work)
+    } else {
+        py.detach(move || work(&AtomicBool::new(false)))
+            .map_err(to_py_err)
+    }
 }

@@ -603,8 +603,7 @@ impl Robot {
                 report.orientation_error,
             ]);
             Ok(())
-        })
-        .py()?;
+        })?;
         let column =
             |k: usize| -> Vec<f64> { out.chunks_exact(stride).map(|r| r[dof + k]).collect() };
         let success: Vec<bool> = column(0).iter().map(|s| *s == 1.0).collect();

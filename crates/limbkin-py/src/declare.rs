@@ -545,8 +545,7 @@ impl Robot {
                     };
                     f(model, ws, &row, out_row)
                 },
-            )
-            .py()?;
+            )?;
         }
         Ok(result)
     }

@@ -4,7 +4,6 @@
 use crate::batch::run2;
 use crate::convert::{batched_shape, uninit_output, vectors};
 use crate::declare::{write_pose, Array, ParseOption};
-use crate::errors::IntoPy;
 use crate::robot::Robot;
 use limbkin_core::algo::jacobian::frame_jacobian;
 use limbkin_core::FrameId;
@@ -53,8 +52,7 @@ impl Robot {
                     write_pose(&ws.kin.o_m_f[frame.0], pose);
                     Ok(())
                 },
-            )
-            .py()?;
+            )?;
         }
         Ok((poses, jacobians))
     }

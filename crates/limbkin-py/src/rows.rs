@@ -13,7 +13,6 @@
 use crate::batch::run;
 use crate::convert::{batched_shape, output, vectors, writable, Input};
 use crate::declare::Array;
-use crate::errors::IntoPy;
 use crate::robot::Robot;
 use limbkin_core::{Model, Workspace};
 use pyo3::exceptions::PyValueError;
@@ -153,6 +152,5 @@ impl Robot {
                 f(model, ws, q, extras, out_row)
             },
         )
-        .py()
     }
 }

@@ -14,6 +14,10 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use std::cell::RefCell;
 
+/// Torque evaluations between two looks for a pending signal (Ctrl-C): ~1 µs each, so a
+/// look every ~1 ms.
+const SIGNAL_CHECK_EVERY: usize = 1000;
+
 /// What drives the joints.
 enum Torque<'py> {
     Zero,
@@ -213,6 +217,7 @@ impl Robot {
             vec![0.0; s * n],
             vec![0.0; s * n],
         );
+        let calls = std::cell::Cell::new(0usize);
         // the last state the torque was asked for: where a divergence is reported
         let last_seen: RefCell<(f64, Vec<f64>, Vec<f64>)> = RefCell::new((0.0, vec![], vec![]));
         let r = simulate_scheduled(
@@ -223,6 +228,17 @@ impl Robot {
             &plan,
             integrator,
             |time: f64, qs: &[f64], qds: &[f64], out_tau: &mut [f64]| {
+                // Ctrl-C: a pending signal ends the run with its exception (KeyboardInterrupt)
+                calls.set(calls.get() + 1);
+                if calls.get().is_multiple_of(SIGNAL_CHECK_EVERY) {
+                    if let Err(signal) = py.check_signals() {
+                        *callback_error.borrow_mut() = Some(signal);
+                        return Err(Error::InvalidArgument {
+                            argument: "simulate",
+                            requirement: "not interrupted",
+                        });
+                    }
+                }
                 {
                     let mut seen = last_seen.borrow_mut();
                     seen.0 = time;
