@@ -22,8 +22,8 @@ linear systems (ABA, M⁻¹) are compared to ``max(RTOL, SOLVE_RTOL · cond(M))`
 forward error bound; draws with ``cond(M) > MAX_COND`` are rejected, fewer than 1 in 100).  Finite-difference identities
 use Richardson-extrapolated central differences (error O(h⁴)).
 
-A continuous joint without ``<limit>`` reads as effort and velocity limit 0 in limbkin and
-+inf in Pinocchio: ``test_continuous_joint_without_limit_is_unbounded`` (xfail) records it.
+A continuous joint without ``<limit>`` once read as effort and velocity limit 0 in limbkin
+(+inf in Pinocchio): ``test_continuous_joint_without_limit_is_unbounded`` keeps it fixed.
 
 Reproducible: ``derandomize=True`` and no example database.  ``LIMBKIN_SOAK=1`` allows up
 to 32 joints and runs five times as many models (1000, about ten minutes).
@@ -287,9 +287,9 @@ def test_random_model_against_pinocchio(spec: ru.RandomRobot, seed: int) -> None
             assert lo == -np.inf and hi == np.inf
         else:
             assert j.limit is not None and (lo, hi) == j.limit[:2]
-    # effort and velocity limits of the joints with a <limit> element (without one, see
-    # test_continuous_joint_without_limit_is_unbounded)
+    # effort and velocity limits: as written, or unbounded without a <limit> element
     has = np.array([j.limit is not None for j in spec.chain_joints])
+    assert (robot.effort_limits[~has] == np.inf).all() and (robot.velocity_limits[~has] == np.inf).all()
     lim = np.array([j.limit for j in spec.chain_joints if j.limit is not None]).reshape(-1, 4)
     np.testing.assert_array_equal(robot.effort_limits[has], lim[:, 2])
     np.testing.assert_array_equal(robot.velocity_limits[has], lim[:, 3])
@@ -341,12 +341,9 @@ CONTINUOUS_NO_LIMIT = """<robot name="c">
 """
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="limbkin reads a continuous joint without <limit> as effort 0 and velocity 0 "
-    "(urdf-rs defaults); Pinocchio reads +inf (no limit), and force_capacity then says 0 N",
-)
 def test_continuous_joint_without_limit_is_unbounded() -> None:
+    """Found by this file: a joint without <limit> read urdf-rs's zeros (effort and velocity
+    0, so force_capacity said 0 N); now unbounded, as in Pinocchio."""
     robot = limbkin.Robot.from_urdf_string(CONTINUOUS_NO_LIMIT)
     model = pin.buildModelFromXML(CONTINUOUS_NO_LIMIT)
     np.testing.assert_array_equal(model.effortLimit, [np.inf])

@@ -14,6 +14,7 @@ mod lecture_dynamics;
 mod linalg;
 mod model_building;
 mod no_alloc;
+mod random_models;
 mod resolved_rate;
 mod scalar_f32;
 mod spatial_identities;

@@ -205,8 +205,20 @@ fn a_revolute_or_prismatic_joint_without_limit_warns_and_is_an_error_when_strict
         "{warned:?}"
     );
     assert!(warned[1].starts_with("joint \"free_slide\""), "{warned:?}");
-    for j in &model.joints()[..2] {
-        assert!(j.limits.lower == f64::NEG_INFINITY && j.limits.upper == f64::INFINITY);
+    // no limit of any kind (urdf-rs alone would read zero velocity and effort), the
+    // continuous joint included
+    for j in model.joints() {
+        let l = &j.limits;
+        assert!(
+            l.lower == f64::NEG_INFINITY && l.upper == f64::INFINITY,
+            "{:?}",
+            j.name
+        );
+        assert!(
+            l.velocity == f64::INFINITY && l.effort == f64::INFINITY,
+            "{:?}",
+            j.name
+        );
     }
     let strict = UrdfOptions {
         strict: true,

@@ -359,17 +359,21 @@ fn build(
         let lim = &joint.limit;
         b = b.joint(&joint.name, kind, placement, axis);
         if prepared.joints_without_limit.contains(&joint.name) {
-            // required by the URDF spec for revolute and prismatic joints: unlimited, said
-            if options.strict {
-                return Err(urdf_err(
-                    "a revolute or prismatic joint needs <limit> (URDF spec)",
-                    at(),
-                ));
+            // no position, velocity or effort limit; the URDF spec requires <limit> for
+            // revolute and prismatic joints (a continuous one may omit it): said
+            b = b.limits(JointLimits::unbounded());
+            if joint.joint_type != urdf_rs::JointType::Continuous {
+                if options.strict {
+                    return Err(urdf_err(
+                        "a revolute or prismatic joint needs <limit> (URDF spec)",
+                        at(),
+                    ));
+                }
+                b = b.diagnostic(Diagnostic {
+                    kind: DiagnosticKind::JointWithoutLimit,
+                    link: Name::from(joint.name.as_str()),
+                });
             }
-            b = b.limits(JointLimits::unbounded()).diagnostic(Diagnostic {
-                kind: DiagnosticKind::JointWithoutLimit,
-                link: Name::from(joint.name.as_str()),
-            });
         } else {
             let (lower, upper) = match joint.joint_type {
                 urdf_rs::JointType::Continuous => (f64::NEG_INFINITY, f64::INFINITY),

@@ -55,8 +55,8 @@ pub(super) struct Prepared {
     pub xml: String,
     /// Line of each link and joint element.
     pub lines: Lines,
-    /// Revolute and prismatic joints without a `<limit>` element (the URDF spec requires
-    /// one; urdf-rs would read zeros).
+    /// Joints without a `<limit>` element (urdf-rs would read zeros: no motion allowed,
+    /// zero effort and velocity); the spec requires one for revolute and prismatic joints.
     pub joints_without_limit: HashSet<String>,
 }
 
@@ -126,8 +126,7 @@ pub(super) fn prepare(xml: &str, limits: &UrdfLimits) -> Result<Prepared> {
         if matches!(tag, "link" | "joint") {
             lines.insert(format!("{tag} {name:?}"), line_of(node));
         }
-        let limited_kind = matches!(node.attribute("type"), Some("revolute" | "prismatic"));
-        if tag == "joint" && limited_kind && !node.children().any(|c| c.has_tag_name("limit")) {
+        if tag == "joint" && !node.children().any(|c| c.has_tag_name("limit")) {
             joints_without_limit.insert(name.to_string());
         }
     }
