@@ -421,7 +421,8 @@ class Robot:
         f_ext_reference: _Reference = "local",
         out: _Float64Array | None = None,
     ) -> _Float64Array:
-        """Alias of ``aba``."""
+        """``aba`` with the joints' passive torques (URDF damping and friction, springs) added
+        to ``tau``; identical to ``aba`` without them."""
 
     def joint_reaction_wrenches(
         self,
