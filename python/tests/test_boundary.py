@@ -31,9 +31,13 @@ def test_random_configuration_names_a_bad_count(puma: limbkin.Robot) -> None:
 
 def test_a_frame_that_is_not_a_string_is_named(puma: limbkin.Robot) -> None:
     q = np.zeros(6)
-    for method in ("fk", "jacobian"):
-        with pytest.raises(TypeError, match="frame: expected a frame name \\(str\\) or None, got int"):
-            getattr(puma, method)(q, frame=3)
+    calls = [lambda: puma.fk(q, frame=3), lambda: puma.jacobian(q, frame=3),
+             lambda: puma.fk_jacobian(q, frame=3), lambda: puma.singular_values(q, frame=3),
+             lambda: puma.manipulability(q, frame=3.5), lambda: puma.ik(np.eye(4), frame=3),
+             lambda: puma.wrench_torques(q, np.zeros(6), frame=b"tip")]
+    for call in calls:
+        with pytest.raises(TypeError, match="frame: expected a frame name \\(str\\) or None, got "):
+            call()
     with pytest.raises(KeyError, match="nope"):
         puma.fk(q, frame="nope")
 

@@ -12,7 +12,7 @@
 use crate::convert::vectors;
 use crate::declare::{float_or_array, Array, FloatOrArray};
 use crate::errors::IntoPy;
-use crate::robot::{reference as reference_of, Robot};
+use crate::robot::{reference as reference_of, FrameArg, Robot};
 use crate::scratch::with_svd;
 use limbkin_core::analysis::scan::{singularity_scan, ScanConfig, SingularityScanner};
 use limbkin_core::analysis::singularity::singularity as analyse;
@@ -181,11 +181,11 @@ impl Robot {
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
-        frame: Option<&str>,
+        frame: Option<FrameArg>,
         task: Task,
         force: bool,
     ) -> PyResult<(Array<'py>, Array<'py>)> {
-        let frame = self.frame(frame)?;
+        let frame = self.frame_of(&frame)?;
         let m = task.dim();
         let rows = crate::rows::Rows::new(q, self.model.dof(), [])?;
         let stride = m + m * m;
@@ -248,11 +248,11 @@ impl Robot {
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
-        frame: Option<&str>,
+        frame: Option<FrameArg>,
         reference: &str,
         task: TaskArg,
     ) -> PyResult<Array<'py>> {
-        let (frame, reference, task) = (self.frame(frame)?, reference_of(reference)?, task.0);
+        let (frame, reference, task) = (self.frame_of(&frame)?, reference_of(reference)?, task.0);
         let k = task.dim().min(self.model.dof());
         self.rows_with(py, q, [], &[k], |model, ws, q, [], out| {
             with_svd(model, |svd| {
@@ -275,11 +275,11 @@ impl Robot {
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
-        frame: Option<&str>,
+        frame: Option<FrameArg>,
         reference: &str,
         task: TaskArg,
     ) -> PyResult<FloatOrArray<'py>> {
-        let (frame, reference, task) = (self.frame(frame)?, reference_of(reference)?, task.0);
+        let (frame, reference, task) = (self.frame_of(&frame)?, reference_of(reference)?, task.0);
         let result = self.rows_with(py, q, [], &[], |model, ws, q, [], out| {
             with_svd(model, |svd| {
                 out[0] = analyse(model, ws, svd, q, frame, reference, &task, None)?.manipulability;
@@ -320,12 +320,12 @@ impl Robot {
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
-        frame: Option<&str>,
+        frame: Option<FrameArg>,
         reference: &str,
         task: TaskArg,
         tol: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (frame, reference, task) = (self.frame(frame)?, reference_of(reference)?, task.0);
+        let (frame, reference, task) = (self.frame_of(&frame)?, reference_of(reference)?, task.0);
         let dof = self.model.dof();
         let q = vectors(q, "q", dof)?;
         if let Some(b) = q.batch {
@@ -388,13 +388,13 @@ impl Robot {
         joints: Option<&Bound<'py, PyAny>>,
         seed: i64,
         refine: bool,
-        frame: Option<&str>,
+        frame: Option<FrameArg>,
         task: TaskArg,
     ) -> PyResult<Bound<'py, PyAny>> {
         let samples = parse_count(samples, "samples")?;
         let seed = parse_seed(seed, "seed")?;
         let joints = self.scan_joints(joints)?;
-        let frame = self.frame(frame)?;
+        let frame = self.frame_of(&frame)?;
         let config = ScanConfig {
             samples,
             threshold,
@@ -448,7 +448,7 @@ impl Robot {
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
-        frame: Option<&str>,
+        frame: Option<FrameArg>,
         task: TaskArg,
     ) -> PyResult<(Array<'py>, Array<'py>)> {
         self.ellipsoid(py, q, frame, task.0, false)
@@ -467,7 +467,7 @@ impl Robot {
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
-        frame: Option<&str>,
+        frame: Option<FrameArg>,
         task: TaskArg,
     ) -> PyResult<(Array<'py>, Array<'py>)> {
         self.ellipsoid(py, q, frame, task.0, true)
@@ -486,11 +486,11 @@ impl Robot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         wrench: &Bound<'py, PyAny>,
-        frame: Option<&str>,
+        frame: Option<FrameArg>,
         reference: &str,
         gravity: bool,
     ) -> PyResult<Array<'py>> {
-        let (frame, reference) = (self.frame(frame)?, reference_of(reference)?);
+        let (frame, reference) = (self.frame_of(&frame)?, reference_of(reference)?);
         let dof = self.model.dof();
         self.rows_with(
             py,
@@ -521,10 +521,10 @@ impl Robot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         direction: &Bound<'py, PyAny>,
-        frame: Option<&str>,
+        frame: Option<FrameArg>,
         gravity: bool,
     ) -> PyResult<FloatOrArray<'py>> {
-        let frame = self.frame(frame)?;
+        let frame = self.frame_of(&frame)?;
         let result = self.rows_with(
             py,
             q,

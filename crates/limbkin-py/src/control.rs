@@ -9,7 +9,7 @@ use crate::batch::run_solves;
 use crate::convert::{as_float_array, fixed, shape_str, vectors, Input};
 use crate::declare::Array;
 use crate::errors::{ConvergenceError, IntoPy};
-use crate::robot::{reference as reference_of, Robot};
+use crate::robot::{reference as reference_of, FrameArg, Robot};
 use crate::scratch::{with_ik, with_svd};
 use limbkin_core::analysis::task::Task;
 use limbkin_core::control::ik::{IkConfig, IkTask};
@@ -341,7 +341,7 @@ impl Robot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         twist: &Bound<'py, PyAny>,
-        frame: Option<&str>,
+        frame: Option<FrameArg>,
         reference: &str,
         task: TaskArg,
         method: &str,
@@ -350,7 +350,7 @@ impl Robot {
         weights: Option<&Bound<'py, PyAny>>,
         null_gradient: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Array<'py>> {
-        let (frame, reference, task) = (self.frame(frame)?, reference_of(reference)?, task.0);
+        let (frame, reference, task) = (self.frame_of(&frame)?, reference_of(reference)?, task.0);
         let dof = self.model.dof();
         let method = inverse_method(method, damping, threshold, &task, dof)?;
         let weights = match weights.filter(|w| !w.is_none()) {
@@ -409,11 +409,11 @@ impl Robot {
         method: &str,
         gain: f64,
         task: TaskArg,
-        frame: Option<&str>,
+        frame: Option<FrameArg>,
         damping: Option<f64>,
         threshold: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let frame = self.frame(frame)?;
+        let frame = self.frame_of(&frame)?;
         let task = task.0;
         if !task.is_linear_only() {
             return Err(PyValueError::new_err(
@@ -522,7 +522,7 @@ impl Robot {
         py: Python<'py>,
         target: &Bound<'py, PyAny>,
         q0: Option<&Bound<'py, PyAny>>,
-        frame: Option<&str>,
+        frame: Option<FrameArg>,
         task: &str,
         tol: f64,
         max_iterations: i64,
@@ -530,7 +530,7 @@ impl Robot {
         seed: Option<i64>,
         raise_on_failure: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let frame = self.frame(frame)?;
+        let frame = self.frame_of(&frame)?;
         let ik_task = match task {
             "pose" => IkTask::Pose,
             "position" => IkTask::Position,

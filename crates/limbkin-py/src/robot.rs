@@ -44,6 +44,31 @@ pub(crate) fn reference(s: &str) -> PyResult<Reference> {
     reference_named("reference", s)
 }
 
+/// A `frame` argument: a frame name, or None for the tool frame; anything else is a
+/// `TypeError` naming `frame`.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct FrameArg(pub Option<String>);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for FrameArg {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        if obj.is_none() {
+            return Ok(Self(None));
+        }
+        obj.extract::<String>().map(|s| Self(Some(s))).map_err(|_| {
+            let kind = obj
+                .get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_default();
+            PyTypeError::new_err(format!(
+                "frame: expected a frame name (str) or None, got {kind}"
+            ))
+        })
+    }
+}
+
 impl Robot {
     /// A robot; each diagnostic becomes a `ModelWarning` pointing `stacklevel` frames up
     /// (1: the Python caller of a constructor implemented here).
@@ -76,6 +101,11 @@ impl Robot {
                 }
             })
             .collect()
+    }
+
+    /// The frame of a `frame` argument (`KeyError` with close matches if unknown).
+    pub(crate) fn frame_of(&self, frame: &Option<FrameArg>) -> PyResult<FrameId> {
+        self.frame(frame.as_ref().and_then(|f| f.0.as_deref()))
     }
 
     pub(crate) fn frame(&self, frame: Option<&str>) -> PyResult<FrameId> {
