@@ -92,24 +92,28 @@ const MIN_ROWS_PER_TASK: usize = 64;
 /// hold up the call, few enough that workspaces and task hand-offs cost nothing per row.
 const TASKS_PER_THREAD: usize = 4;
 
-/// Workspaces kept for reuse by single calls (one per concurrently calling thread), boxed
-/// so that taking one out and putting it back moves a pointer, not the whole struct.
+/// The workspace kept for reuse by single calls, boxed (the struct is large). A call
+/// computes with it under the lock: one lock/unlock per call; single calls hold the GIL,
+/// so they never contend — a caller that finds the lock taken (free-threaded Python, or
+/// a poisoned lock) computes with a workspace of its own instead of waiting.
 #[derive(Default)]
-#[allow(clippy::vec_box)] // intended: pop/push move a pointer, not the (large) workspace
-pub struct WorkspacePool(Mutex<Vec<Box<Workspace<f64>>>>);
+pub struct WorkspacePool(Mutex<Option<Box<Workspace<f64>>>>);
 
 impl WorkspacePool {
-    /// Runs `f` with a workspace of `model` taken from the pool (or made), then returns it.
+    /// Runs `f` with the kept workspace of `model` (made on first use), or a fresh one.
     pub fn with<R>(&self, model: &Model<f64>, f: impl FnOnce(&mut Workspace<f64>) -> R) -> R {
-        let taken = self.0.lock().map(|mut p| p.pop()).unwrap_or(None);
-        let mut ws = taken
-            .filter(|w| w.dof() == model.dof() && w.kin.o_m_f.len() == model.frames().len())
-            .unwrap_or_else(|| Box::new(Workspace::new(model)));
-        let r = f(&mut ws);
-        if let Ok(mut p) = self.0.lock() {
-            p.push(ws);
+        let fits = |w: &Workspace<f64>| {
+            w.dof() == model.dof() && w.kin.o_m_f.len() == model.frames().len()
+        };
+        if let Ok(mut kept) = self.0.try_lock() {
+            let ws = match kept.take() {
+                Some(w) if fits(&w) => w,
+                _ => Box::new(Workspace::new(model)),
+            };
+            let ws = kept.insert(ws);
+            return f(ws);
         }
-        r
+        f(&mut Workspace::new(model))
     }
 }
 
