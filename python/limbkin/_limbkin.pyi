@@ -241,6 +241,16 @@ class Robot:
     ) -> _Float64Array:
         """Frame Jacobian, rows ``[vx vy vz wx wy wz]``: (6, dof) or (B, 6, dof)."""
 
+    def frame_velocity(
+        self,
+        q: npt.ArrayLike,
+        qd: npt.ArrayLike,
+        frame: str | None = None,
+        reference: _Reference = "local_world_aligned",
+        out: _Float64Array | None = None,
+    ) -> _Float64Array:
+        """Twist ``[v; ω]`` of ``frame`` moving with ``qd``, ``J(q) q̇``: (6,) or (B, 6)."""
+
     def fk_jacobian(
         self,
         q: npt.ArrayLike,

@@ -64,7 +64,7 @@ use crate::convert::{
 use crate::errors::IntoPy;
 use crate::robot::{reference, Robot, Wrenches};
 use limbkin_core::algo::external::ExternalWrench;
-use limbkin_core::{FrameId, Model, Reference, Workspace, SE3};
+use limbkin_core::{FrameId, Model, Motion, Reference, Workspace, SE3};
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -417,6 +417,13 @@ impl RowValue for &DMatrix<f64> {
 impl RowValue for &Matrix6xX<f64> {
     fn write(self, row: &mut [f64]) {
         write_row_major(6, self.ncols(), |r, c| self[(r, c)], row);
+    }
+}
+
+/// A twist `[v; ω]` (6,).
+impl RowValue for Motion<f64> {
+    fn write(self, row: &mut [f64]) {
+        row.copy_from_slice(self.to_vector().as_slice());
     }
 }
 

@@ -21,7 +21,7 @@ use limbkin_core::algo::coriolis::{coriolis_matrix, lagrange_torques};
 use limbkin_core::algo::crba::crba;
 use limbkin_core::algo::energy::{kinetic_energy, kinetic_energy_per_body, potential_energy};
 use limbkin_core::algo::jacobian::{
-    analytic_jacobian, frame_jacobian, frame_jacobian_time_variation,
+    analytic_jacobian, frame_jacobian, frame_jacobian_time_variation, frame_velocity,
 };
 use limbkin_core::algo::kinematics::{forward_kinematics, frame_placement};
 use limbkin_core::algo::passive::passive_torques;
@@ -56,6 +56,13 @@ batched_methods! {
     fn jacobian_dot(q, qd; frame: FrameId = None, reference: Reference = "local_world_aligned")
         -> [6, dof]
         = |m, ws| frame_jacobian_time_variation(m, ws, q, qd, frame, reference);
+
+    /// frame_velocity(q, qd, frame=None, reference="local_world_aligned", out=None) -> (6,) or (B, 6)
+    ///
+    /// The twist `[v; ω]` of `frame` moving with `qd`: `J(q) q̇` in `reference`.
+    fn frame_velocity(q, qd; frame: FrameId = None, reference: Reference = "local_world_aligned")
+        -> [6]
+        = |m, ws| frame_velocity(m, ws, q, qd, frame, reference);
 
     /// analytic_jacobian(q, frame=None, out=None) -> (6, dof) or (B, 6, dof)
     ///
