@@ -7,6 +7,7 @@ from typing import Any, Dict, List, Optional, Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
+from limbkin._args import real_array, real_number
 from limbkin._limbkin import Robot
 
 
@@ -16,7 +17,7 @@ def transform(xyz: ArrayLike = (0.0, 0.0, 0.0), rpy: ArrayLike = (0.0, 0.0, 0.0)
     >>> transform(xyz=(1, 2, 3))[:3, 3]
     array([1., 2., 3.])
     """
-    r, p, y = (float(v) for v in np.asarray(rpy, dtype=float))
+    r, p, y = (float(v) for v in real_array(rpy, "rpy", (3,)))
     cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
     m = np.eye(4)
     m[:3, :3] = [
@@ -24,7 +25,7 @@ def transform(xyz: ArrayLike = (0.0, 0.0, 0.0), rpy: ArrayLike = (0.0, 0.0, 0.0)
         [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
         [-sp, cp * sr, cp * cr],
     ]
-    m[:3, 3] = np.asarray(xyz, dtype=float)
+    m[:3, 3] = real_array(xyz, "xyz", (3,))
     return m
 
 
@@ -49,9 +50,9 @@ class ChainBuilder:
         self._spec: Dict[str, Any] = {"name": name, "base": base, "joints": [], "bodies": [], "frames": []}
 
     def _joint(self, kind: str, name: str, origin: Optional[ArrayLike], axis: ArrayLike, **limits: Any) -> "ChainBuilder":
-        joint: Dict[str, Any] = {"name": name, "type": kind, "axis": np.asarray(axis, dtype=float)}
+        joint: Dict[str, Any] = {"name": name, "type": kind, "axis": real_array(axis, "axis", finite=False)}
         if origin is not None:
-            joint["origin"] = np.asarray(origin, dtype=float)
+            joint["origin"] = real_array(origin, "origin", finite=False)
         joint.update({k: v for k, v in limits.items() if v is not None})
         self._spec["joints"].append(joint)
         return self
@@ -103,18 +104,20 @@ class ChainBuilder:
              inertia: Optional[ArrayLike] = None) -> "ChainBuilder":
         """A rigid body on the last joint: mass (kg), centre of mass and 3×3 inertia about it,
         both in the joint frame."""
-        body: Dict[str, Any] = {"joint": len(self._spec["joints"]), "name": name, "mass": float(mass),
-                                "com": np.asarray(com, dtype=float)}
+        body: Dict[str, Any] = {"joint": len(self._spec["joints"]), "name": name, "mass": real_number(mass, "mass", finite=False),
+                                "com": real_array(com, "com", finite=False)}
         if inertia is not None:
-            body["inertia"] = np.asarray(inertia, dtype=float)
+            body["inertia"] = real_array(inertia, "inertia", finite=False)
         self._spec["bodies"].append(body)
         return self
 
     def frame(self, name: str, origin: Optional[ArrayLike] = None) -> "ChainBuilder":
         """A named frame on the last joint (on the base before any joint)."""
+        if not isinstance(name, str):
+            raise TypeError(f"name: expected a frame name (str), got {type(name).__name__}")
         frame: Dict[str, Any] = {"joint": len(self._spec["joints"]), "name": name}
         if origin is not None:
-            frame["origin"] = np.asarray(origin, dtype=float)
+            frame["origin"] = real_array(origin, "origin", finite=False)
         self._spec["frames"].append(frame)
         return self
 
@@ -125,12 +128,12 @@ class ChainBuilder:
 
     def tool(self, tool: ArrayLike) -> "ChainBuilder":
         """Tool transform, tip link → tool frame (4×4)."""
-        self._spec["tool"] = np.asarray(tool, dtype=float)
+        self._spec["tool"] = real_array(tool, "tool", finite=False)
         return self
 
     def gravity(self, g: Sequence[float]) -> "ChainBuilder":
         """Gravity in the base frame (m/s²)."""
-        self._spec["gravity"] = np.asarray(g, dtype=float)
+        self._spec["gravity"] = real_array(g, "g", finite=False)
         return self
 
     def build(self, strict: bool = False) -> Robot:

@@ -24,6 +24,8 @@ from typing import TYPE_CHECKING, Literal, Optional, Sequence, Union
 import numpy as np
 import numpy.typing as npt
 
+from limbkin._args import real_array, real_number
+
 __all__ = ["Path", "line", "arc", "waypoints"]
 
 if TYPE_CHECKING:  # annotations only (stubtest takes runtime Literal aliases for functions)
@@ -43,7 +45,7 @@ _ARC_PLANE_TOLERANCE = 1e-9
 
 def _points(value: npt.ArrayLike, name: str) -> _Array:
     """(N, 2) or (N, 3) finite points as a new (N, 3) float64 array (z = 0 for 2-vectors)."""
-    a = np.array(value, dtype=np.float64, ndmin=2)
+    a = np.array(real_array(value, name, finite=False), ndmin=2)
     if a.ndim != 2 or a.shape[1] not in (2, 3):
         raise ValueError(f"{name}: expected points of 2 or 3 coordinates, got shape {np.shape(value)}")
     if not np.isfinite(a).all():
@@ -55,13 +57,14 @@ def _points(value: npt.ArrayLike, name: str) -> _Array:
 
 def _point(value: npt.ArrayLike, name: str) -> _Array:
     """One finite point, (2,) or (3,), as a (3,) float64 array."""
+    value = real_array(value, name, finite=False)
     if np.ndim(value) != 1:
         raise ValueError(f"{name}: expected a point of 2 or 3 coordinates, got shape {np.shape(value)}")
     return _points(value, name)[0]
 
 
 def _positive(value: float, name: str) -> float:
-    x = float(value)
+    x = real_number(value, name, finite=False)
     if not (math.isfinite(x) and x > 0.0):
         raise ValueError(f"{name}: must be finite and > 0, got {value!r}")
     return x
@@ -89,11 +92,15 @@ class Path:
     normal: Optional[_Array] = None
 
     def __post_init__(self) -> None:
+        if not isinstance(self.kind, str):
+            raise TypeError(f"kind: expected 'line', 'arc' or 'waypoints', got {type(self.kind).__name__}")
         if self.kind not in _KINDS:
             raise ValueError(f"kind: expected 'line', 'arc' or 'waypoints', got {self.kind!r}")
         points = _points(self.points, "points")
         object.__setattr__(self, "points", points)
         object.__setattr__(self, "speed", _positive(self.speed, "speed"))
+        if not isinstance(self.profile, str):
+            raise TypeError(f"profile: expected 'constant' or 'trapezoidal', got {type(self.profile).__name__}")
         if self.profile not in _PROFILES:
             raise ValueError(f"profile: expected 'constant' or 'trapezoidal', got {self.profile!r}")
         if self.profile == "trapezoidal":
@@ -117,7 +124,7 @@ class Path:
         if self.center is None or self.angle is None or self.normal is None:
             raise ValueError("center, angle, normal: an arc needs all three")
         center = _point(self.center, "center")
-        angle = float(self.angle)
+        angle = real_number(self.angle, "angle", finite=False)
         if not math.isfinite(angle):
             raise ValueError(f"angle: must be finite, got {self.angle!r}")
         normal = _point(self.normal, "normal")
@@ -172,7 +179,7 @@ def arc(center: _Point, start: _Point, angle: float, speed: float, normal: _Poin
     (1.570796326795, 3.14159265359)
     """
     return Path("arc", _point(start, "start")[None, :], speed, profile, acceleration,
-                center=_point(center, "center"), angle=float(angle), normal=_point(normal, "normal"))
+                center=_point(center, "center"), angle=real_number(angle, "angle", finite=False), normal=_point(normal, "normal"))
 
 
 def waypoints(points: npt.ArrayLike, speed: float, profile: _Profile = "constant",

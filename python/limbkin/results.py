@@ -98,6 +98,8 @@ class Trajectory:
     def to_csv(self, path: Union[str, os.PathLike[str]]) -> None:
         """Writes one row per sample under a header line (:meth:`header`), numbers with 17
         significant digits (they read back exactly)."""
+        if not isinstance(path, (str, os.PathLike)):
+            raise TypeError(f"path: expected a file path (str or os.PathLike), got {type(path).__name__}")
         table = np.column_stack([self.t, self.q, self.qd, self.x_desired, self.x, self.error,
                                  self.sigma_min, self.manipulability, self.scale])
         np.savetxt(path, table, fmt="%.17g", delimiter=",", header=",".join(self.header()), comments="")

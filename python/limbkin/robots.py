@@ -5,12 +5,19 @@ from __future__ import annotations
 import math
 import warnings
 
+from limbkin._args import real_number
 from limbkin._limbkin import ModelWarning, Robot
 from limbkin.builder import ChainBuilder
 
 
+def _length(value: float, name: str) -> float:
+    """A link length parameter: a finite real number (m)."""
+    return real_number(value, name)
+
+
 def planar_2r(l1: float = 1.0, l2: float = 1.0) -> Robot:
     """The lecture's planar 2R limb: x = l1 c1 + l2 c12, y = l1 s1 + l2 s12, alpha = q1 + q2."""
+    l1, l2 = (_length(v, n) for v, n in ((l1, "l1"), (l2, "l2")))
     return Robot.from_dh([{"type": "R", "a": l1}, {"type": "R", "a": l2}])
 
 
@@ -23,6 +30,7 @@ def rp_polar() -> Robot:
 def rrp(d1: float = 3.0) -> Robot:
     """The lecture's RRP arm, standard DH: (θ1, d=3, a=0, α=-90°), (θ2, 0, 0, -90°), (d3, 0, 0, 0)."""
     h = math.pi / 2
+    d1 = _length(d1, "d1")
     return Robot.from_dh([
         {"type": "R", "d": d1, "alpha": -h, "name": "theta1"},
         {"type": "R", "alpha": -h, "name": "theta2"},

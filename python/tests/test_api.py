@@ -681,7 +681,7 @@ def test_passive_joint_properties() -> None:
     np.testing.assert_array_equal(r.friction, [0.1, 0.25])
     np.testing.assert_array_equal(r.armature, [0.2, 0.0])  # untouched
     np.testing.assert_array_equal(pickle.loads(pickle.dumps(r)).damping, [0.5, 1.0])
-    with pytest.raises(limbkin.ModelError, match='joint "a": damping must be finite and >= 0'):
+    with pytest.raises(ValueError, match='joint "a": damping must be finite and >= 0'):
         r.set_joint_dynamics("a", damping=-1.0)
     np.testing.assert_array_equal(r.damping, [0.5, 1.0])
     with pytest.raises(KeyError, match='no joint named "x"'):  # a joint, not a frame

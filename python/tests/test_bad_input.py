@@ -402,7 +402,7 @@ def test_bad_dh_rows(rows: Any, kwargs: dict[str, Any], exc: type[Exception], ma
 
 
 def test_dh_rows_must_be_iterable() -> None:
-    raises(TypeError, "not iterable", lambda: Robot.from_dh(5))  # type: ignore[arg-type]
+    raises(TypeError, r"^rows: expected a sequence of dicts \(one per DH row\), got int$", lambda: Robot.from_dh(5))  # type: ignore[arg-type]
 
 
 # --------------------------------------------------------------------- ChainBuilder

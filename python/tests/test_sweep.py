@@ -861,10 +861,10 @@ TABLE["Robot.set_joint_dynamics"] = Spec(
     call=lambda ctx, key, kw: copy.deepcopy(ctx.robot(key)).set_joint_dynamics(**kw),  # type: ignore[arg-type]
     valid=lambda r: {"joint": r.joint_names[1], "damping": 0.1},
     args={"joint": Name(K(r'^no joint named "nope"')),
-          **{p: Float("nonneg", optional=True, negative=("limbkin.ModelError",),
-                      nonfinite=("ValueError", "limbkin.ModelError"))
+          # a value the joint cannot take is a bad argument of the setter: ValueError
+          **{p: Float("nonneg", optional=True, negative=("ValueError",), nonfinite=("ValueError",))
              for p in ("damping", "friction", "armature", "stiffness")},
-          "rest_position": Float("any", optional=True, nonfinite=("ValueError", "limbkin.ModelError"),
+          "rest_position": Float("any", optional=True, nonfinite=("ValueError",),
                                  also=("rest position",))},
     huge=False, signature=lambda: Robot.set_joint_dynamics,
     extra=[("joint_is_a_link", "single", lambda r, kw: {**kw, "joint": r.frame_names[1]}, K("no joint named"))])
@@ -889,7 +889,8 @@ TABLE["Robot.simulate"] = Spec(
     valid=simulate_valid,
     args={"q0": Real(dof, batch=False), "qd0": Real(dof, batch=False), "t_end": Float("nonneg"), "dt": Float("pos"),
           "torque": Torque(), "method": Option(("rk4", "semi_implicit_euler")), "kp": Gain(), "kd": Gain(),
-          "q_ref": Real(dof, batch=False, optional=True), "qd_ref": Real(dof, batch=False, optional=True),
+          # like kp and kd: a number (every joint) or a (dof,) array (simulate's docstring)
+          "q_ref": Gain(), "qd_ref": Gain(),
           "record_every": Int(low=1)},
     # small gains: puma's wrist (4e-5 kg m^2) makes kd = 1 unstable at dt = 1 ms
     context={"kp": {"torque": "pd", "kd": 0.001, "q_ref": Q_REF}, "kd": {"torque": "pd", "kp": 0.001, "q_ref": Q_REF},
@@ -1346,7 +1347,10 @@ def judge(expect: Raises | Ok, error: Optional[BaseException], value: Any, obser
     if not isinstance(error, types):
         return f"expected {' or '.join(expect.types)}, got {observed}"
     message = str(error.args[0]) if isinstance(error, KeyError) and error.args else str(error)
-    if expect.names and not isinstance(error, tuple(resolve(t) for t in expect.unnamed)) and not any(re.search(rf"(?<!\w){re.escape(n)}(?!\w)", message)
+    # pyo3 names an argument whose conversion failed in an exception note (PEP 678:
+    # "while processing 'reference'", shown in every traceback): that names it too
+    named = message + "\n" + "\n".join(getattr(error, "__notes__", ()))
+    if expect.names and not isinstance(error, tuple(resolve(t) for t in expect.unnamed)) and not any(re.search(rf"(?<!\w){re.escape(n)}(?!\w)", named)
                                 for n in expect.names):
         return f"the message does not name {' or '.join(expect.names)}: {observed}"
     if expect.match and not re.search(expect.match, message):
@@ -1447,99 +1451,10 @@ def sweep() -> dict[str, dict[str, Any]]:
 _R = r"Robot\.\w+\[\w+\]"  # a method on either robot
 _OPTIONS = r"(reference|f_ext_reference|method|convention|xml|joint)"
 KNOWN_DEFECTS: dict[str, str] = {
-    # -- Rust panics and None taken as an empty array
-    r"Robot\.wrench_torques\[\w+\]/wrench/None":
-        "PanicException 'index out of bounds: the len is 0 but the index is 0' (crates/limbkin-py/src/analysis.rs:502)",
-    r"Robot\.force_capacity\[\w+\]/direction/None":
-        "PanicException 'index out of bounds: the len is 0 but the index is 0' (crates/limbkin-py/src/analysis.rs:534)",
-    r"Robot\.joint_velocities\[\w+\]/twist/None":
-        "ValueError 'twist: expected length 6, got 0': None is taken as an empty array (q=None is a TypeError)",
-    # -- a hang
-    r"Robot\.singularity_scan\[puma\]/samples_1e15":
-        "samples=10**15 is accepted and runs (no result after 5 s); simulate caps at 1e8 steps, follow_path at 1e7",
-    # -- argument conversions whose message does not name the argument
-    r".*/ragged_list":
-        "numpy's ValueError 'setting an array element with a sequence. The requested array has an inhomogeneous "
-        "shape ...' does not name the argument",
-    rf"({_R}|Robot\.from_\w+)/{_OPTIONS}/(None|bytes|int|list|object)|Robot\.from_urdf(_string)?/(base|tip)/"
-    r"(bytes|int|list)":
-        "TypeError \"'int' object is not an instance of 'str'\" (None/bytes/list alike): the argument is not named",
-    r"Robot\.ik\[\w+\]/task/(None|bytes|int)":
-        "TypeError \"'int' object is not an instance of 'str'\": the argument is not named",
-    r"(Robot\.(wrench_torques|force_capacity|singularity_scan|ik)\[\w+\]|Robot\.from_\w+|ChainBuilder\.build)/"
-    r"(strict|refine|gravity|raise_on_failure)/(None|list|object|str)":
-        "TypeError \"'str' object is not an instance of 'bool'\": the argument is not named",
-    r"Robot\.(simulate|follow_path|ik|singularity|singularity_scan|joint_velocities|set_joint_dynamics)\[\w+\]/"
-    r"(t_end|dt|gain|tol|threshold|damping|friction|armature|stiffness|rest_position)/(None|str|complex|object|list|array_2)":
-        "TypeError 'must be real number, not str' / 'only 0-dimensional arrays can be converted to Python scalars': "
-        "the argument is not named",
-    r"Robot\.(ik|singularity_scan|simulate)\[\w+\]/(max_iterations|restarts|seed|samples|record_every)/"
-    r"(None|float|str|object|too_large)":
-        "TypeError \"'float' object cannot be interpreted as an integer\" / OverflowError 'Python int too large to "
-        "convert to C long': the argument is not named",
-    r"Robot\.from_urdf(_string)?/limits/(list|str)":
-        "TypeError \"'list' object is not an instance of 'dict'\": the argument is not named",
-    r"Robot\.from_urdf/path/(None|int|list|object)":
-        "TypeError 'expected str, bytes or os.PathLike object, not NoneType': the argument is not named",
-    r"Robot\.from_dh/rows/(None|int)":
-        "TypeError \"'NoneType' object is not iterable\": rows is not named",
-    r"Robot\.random_configuration\[\w+\]/seed/(complex|float|negative|object|str)":
-        "numpy's messages: ValueError 'expected non-negative integer' (seed=-1), TypeError 'SeedSequence expects int "
-        "or sequence of ints for entropy not x': seed is not named",
-    # -- wrong exception types, invalid values accepted
-    r"Robot\.(ik|singularity_scan|simulate)\[\w+\]/(max_iterations|restarts|seed|samples|record_every)/bool":
-        "True is accepted as the count 1 (random_configuration(n=True) is a TypeError)",
-    r"Robot\.random_configuration\[\w+\]/n/too_large":
-        "TypeError 'n: expected an integer number of configurations' for n=10**30, an integer",
-    r"Robot\.from_urdf(_string)?/limits/(negative|too_large)":
-        "TypeError \"limits['max_depth']: expected a non-negative integer\" for -1 and 10**30 (a ValueError)",
-    r"Robot\.from_dh/convention/upper_case":
-        "convention='STANDARD' is accepted (options are exact and case-sensitive elsewhere: test_boundary.py)",
-    rf"{_R}/f_ext_reference_bogus_without_f_ext":
-        "f_ext_reference='bogus' is accepted when f_ext is None (rejected with a wrench)",
-    r"Robot\.set_joint_dynamics\[\w+\]/\w+/nan":
-        "ModelError 'invalid model: joint ...: damping must be finite and >= 0' for NaN (ChainBuilder's NaN "
-        "damping is a ValueError)",
-    r"Robot\.simulate\[\w+\]/(kp|kd)/(nan|inf)|Robot\.simulate\[\w+\]/torque/(nan|inf)_scalar":
-        "SimulationError 'the simulation diverged at t = 0: tau became non-finite ...' instead of a ValueError "
-        "naming the argument",
-    r"Robot\.simulate\[\w+\]/torque/(too_short|too_long|extra_dims|nan_array)":
-        "TypeError 'torque: expected None, a number, a (7,) array, a callable, \"pd\" or \"computed_torque\"' for "
-        "a wrong shape or a NaN entry (a ValueError)",
-    r"Robot\.simulate\[\w+\]/qd_ref/zero_d":
-        "a 0-d qd_ref is accepted (broadcast to every joint) while a 0-d q_ref is 'q_ref: expected shape (7,), got (1,)'",
-    # -- the Python layers (builder.py, path.py, results.py, robots.py)
-    r"ChainBuilder\.\w+/(axis|origin|com|inertia|g|tool)/(bool_array|complex_array|object_array|str_array)":
-        "np.asarray(x, dtype=float) converts bool, complex (imaginary part dropped), object and str arrays: accepted "
-        "(or then rejected for their values, e.g. 'origin: the last row ...')",
-    r"ChainBuilder\.\w+/(axis|origin|com|inertia|g|tool)/(str|dict|object|complex_scalar|None)":
-        "numpy's / float()'s errors that do not name the argument (ValueError \"could not convert string to float: "
-        "'abc'\", TypeError 'float() argument must be ...'), or None taken as a 0-d array "
-        "(ValueError 'axis: expected shape (3,), got ()')",
-    r"ChainBuilder\.body/mass/(None|array_2|complex|list|object|str)":
-        "float(mass): TypeError 'float() argument must be a string or a real number, not ...' without the name; "
-        "mass='1.0' is accepted",
-    r"ChainBuilder\.frame/name/None":
-        "ValueError 'frames[0]: missing key \"name\"' for name=None (joints and bodies get a default name)",
-    r"path\.\w+/(start|end|center|normal|points)/(bool_array|complex_array|object_array|str_array)":
-        "np.array(x, dtype=float) converts bool, complex (imaginary part dropped), object and str arrays: accepted "
-        "(or then rejected for their values, e.g. 'start: must lie off the centre')",
-    r"path\.\w+/(start|end|center|normal|points)/(str|dict|object|complex_scalar|None)":
-        "ValueError 'start: expected a point of 2 or 3 coordinates, got shape ()' for a str, dict, object or None "
-        "(a TypeError), or numpy's 'could not convert string to float' without the name",
-    r"path\.\w+/(speed|acceleration|angle)/(None|str|complex|object|list|array_2)":
-        "float(x): speed='1.0' is accepted; TypeError 'float() argument must be a string or a real number, not "
-        "...' does not name the argument",
-    r"path\.\w+/(profile|kind)/(None|bytes|int)":
-        "ValueError \"profile: expected 'constant' or 'trapezoidal', got 3\" for a non-string (a TypeError)",
-    r"builder\.transform/(xyz|rpy)/[\w-]+":
-        "transform() checks nothing: NaN/inf and None (-> NaN) are accepted, bad shapes give numpy's 'could not "
-        "broadcast' / 'not enough values to unpack', bad types float()'s messages, without the argument name",
-    r"results\.Trajectory\.to_csv/path/(None|int|list|object)":
-        "numpy.savetxt's ValueError 'fname must be a string or file handle' (a TypeError naming path)",
-    r"robots\.(planar_2r|rrp)/\w+/[\w-]+":
-        "errors name the DH row ('rows[0]: a is NaN', 'rows[0]: a must be a number'), not l1/l2/d1; None is "
-        "accepted (a link of length 0)",
+    # case-id pattern -> the observed wrong behaviour (a strict xfail until fixed). The
+    # sweep's first run found 973 cases in 35 patterns (a Rust panic on None, an unbounded
+    # scan, unnamed conversion errors, bools taken as counts, silent conversions in the
+    # Python layers …); all are fixed, each by the code it names.
 }
 
 

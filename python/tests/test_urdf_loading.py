@@ -65,10 +65,11 @@ def test_raising_a_limit_lets_a_document_through() -> None:
     "limits, exc, message",
     [
         ({"max_deep": 3}, KeyError, "unknown limit 'max_deep'; known: max_bytes, max_depth"),
-        ({"max_depth": -1}, TypeError, r"limits\['max_depth'\]: expected a non-negative integer"),
+        ({"max_depth": -1}, ValueError, r"limits\['max_depth'\]: expected a non-negative integer"),
         ({"max_depth": 2.5}, TypeError, "expected a non-negative integer"),
         ({"max_depth": True}, TypeError, "expected a non-negative integer"),
         ({"max_nodes": 1 << 40}, ValueError, "is too large"),
+        ({"max_bytes": 10**30}, ValueError, "below 2"),
         ({3: 1}, TypeError, "limits: keys must be strings"),
     ],
 )

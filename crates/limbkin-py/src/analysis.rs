@@ -98,6 +98,27 @@ pub(crate) fn array<'py>(py: Python<'py>, data: Vec<f64>, shape: &[usize]) -> Py
     PyArray1::from_vec(py, data).reshape(shape.to_vec())
 }
 
+/// Most samples a singularity scan takes (~1 µs each: about a minute).
+const MAX_SCAN_SAMPLES: usize = 100_000_000;
+
+/// An integer argument that is not a bool (Python's `True` is an int; a count or a seed
+/// given as `True` is a mistake): `TypeError` for bools, floats, strings …
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct IntArg(pub i64);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for IntArg {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        if obj.is_instance_of::<PyBool>() {
+            return Err(pyo3::exceptions::PyTypeError::new_err(
+                "expected an integer, got bool",
+            ));
+        }
+        obj.extract::<i64>().map(Self)
+    }
+}
+
 /// A count argument (samples, iterations, restarts): an int >= 0.
 pub(crate) fn parse_count(value: i64, name: &str) -> PyResult<usize> {
     usize::try_from(value)
@@ -377,22 +398,27 @@ impl Robot {
     /// (the best). Reproducible: the same `seed` gives the same result. GIL released.
     /// The refinement stays within the limits (each step is projected into them).
     #[pyo3(
-        signature = (samples=10000, threshold=1e-3, joints=None, seed=0, refine=true, frame=None, task=TaskArg::FULL),
+        signature = (samples=IntArg(10000), threshold=1e-3, joints=None, seed=IntArg(0), refine=true, frame=None, task=TaskArg::FULL),
         text_signature = "($self, samples=10000, threshold=0.001, joints=None, seed=0, refine=True, frame=None, task=\"full\")"
     )]
     fn singularity_scan<'py>(
         &self,
         py: Python<'py>,
-        samples: i64,
+        samples: IntArg,
         threshold: f64,
         joints: Option<&Bound<'py, PyAny>>,
-        seed: i64,
+        seed: IntArg,
         refine: bool,
         frame: Option<FrameArg>,
         task: TaskArg,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let samples = parse_count(samples, "samples")?;
-        let seed = parse_seed(seed, "seed")?;
+        let samples = parse_count(samples.0, "samples")?;
+        if samples > MAX_SCAN_SAMPLES {
+            return Err(PyValueError::new_err(format!(
+                "samples: at most {MAX_SCAN_SAMPLES} (about a minute), got {samples}"
+            )));
+        }
+        let seed = parse_seed(seed.0, "seed")?;
         let joints = self.scan_joints(joints)?;
         let frame = self.frame_of(&frame)?;
         let config = ScanConfig {
@@ -495,7 +521,7 @@ impl Robot {
         self.rows_with(
             py,
             q,
-            [(Some(wrench), "wrench", 6)],
+            [(Some(wrench), "wrench", 6, true)],
             &[dof],
             |model, ws, q, [w], out| {
                 let w = Force::new(
@@ -528,7 +554,7 @@ impl Robot {
         let result = self.rows_with(
             py,
             q,
-            [(Some(direction), "direction", 3)],
+            [(Some(direction), "direction", 3, true)],
             &[],
             |model, ws, q, [d], out| {
                 let d = Vector3::new(d[0], d[1], d[2]);

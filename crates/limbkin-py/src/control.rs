@@ -4,7 +4,7 @@
 //! release from [`crate::rows`] and [`crate::batch::run_solves`], solver scratch per thread
 //! from [`crate::scratch`]. `task` as in `analysis.rs`.
 
-use crate::analysis::{array, parse_count, parse_seed, result, TaskArg};
+use crate::analysis::{array, parse_count, parse_seed, result, IntArg, TaskArg};
 use crate::batch::run_solves;
 use crate::convert::{as_float_array, fixed, shape_str, vectors, Input};
 use crate::declare::Array;
@@ -364,8 +364,8 @@ impl Robot {
             }
         };
         let extras = [
-            (Some(twist), "twist", task.dim()),
-            (null_gradient, "null_gradient", dof),
+            (Some(twist), "twist", task.dim(), true),
+            (null_gradient, "null_gradient", dof, false),
         ];
         self.rows_with(py, q, extras, &[dof], |model, ws, q, [twist, z], out| {
             let options = InverseOptions {
@@ -515,8 +515,13 @@ impl Robot {
     /// >>> batch = arm.ik(targets, task="position", seed=7)   # target i seeded with 7 + i
     /// >>> bool(batch.success.all()), batch.q.shape
     /// (True, (100, 2))
-    #[pyo3(signature = (target, q0=None, frame=None, task="pose", tol=1e-9, max_iterations=100,
-                        restarts=50, seed=None, raise_on_failure=false))]
+    #[pyo3(
+        signature = (target, q0=None, frame=None, task="pose", tol=1e-9,
+                     max_iterations=IntArg(100), restarts=IntArg(50), seed=None,
+                     raise_on_failure=false),
+        text_signature = "($self, target, q0=None, frame=None, task=\"pose\", tol=1e-09, \
+                          max_iterations=100, restarts=50, seed=None, raise_on_failure=False)"
+    )]
     fn ik<'py>(
         &self,
         py: Python<'py>,
@@ -525,9 +530,9 @@ impl Robot {
         frame: Option<FrameArg>,
         task: &str,
         tol: f64,
-        max_iterations: i64,
-        restarts: i64,
-        seed: Option<i64>,
+        max_iterations: IntArg,
+        restarts: IntArg,
+        seed: Option<IntArg>,
         raise_on_failure: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let frame = self.frame_of(&frame)?;
@@ -546,9 +551,9 @@ impl Robot {
             task: ik_task,
             tol_position: tol,
             tol_orientation: tol,
-            max_iterations: parse_count(max_iterations, "max_iterations")?,
-            restarts: parse_count(restarts, "restarts")?,
-            seed: seed.map_or(Ok(0), |s| parse_seed(s, "seed"))?,
+            max_iterations: parse_count(max_iterations.0, "max_iterations")?,
+            restarts: parse_count(restarts.0, "restarts")?,
+            seed: seed.map_or(Ok(0), |s| parse_seed(s.0, "seed"))?,
             ..IkConfig::default()
         };
         let (target_batch, targets) = ik_targets(target, ik_task)?;

@@ -56,7 +56,15 @@ pub fn as_float_array<'py>(
     }
     let py = obj.py();
     let np = py.import("numpy")?;
-    let arr = np.call_method1("asarray", (obj,))?;
+    // numpy's own conversion errors (ragged nested lists …) get the argument's name
+    let arr = np.call_method1("asarray", (obj,)).map_err(|e| {
+        let text = e.value(py).to_string();
+        if e.is_instance_of::<PyValueError>(py) {
+            PyValueError::new_err(format!("{name}: cannot be read as an array ({text})"))
+        } else {
+            PyTypeError::new_err(format!("{name}: cannot be read as an array ({text})"))
+        }
+    })?;
     let kind: String = arr.getattr("dtype")?.getattr("kind")?.extract()?;
     match kind.as_str() {
         "i" | "u" | "f" => {}

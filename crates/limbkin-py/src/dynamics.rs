@@ -3,7 +3,6 @@
 //! dynamics methods of `methods.rs` call (`minv`'s `method`, the reaction wrenches).
 
 use crate::declare::ParseOption;
-use crate::errors::IntoPy;
 use crate::robot::Robot;
 use limbkin_core::algo::external::ExternalWrench;
 use limbkin_core::algo::rnea::{joint_reaction_wrenches, rnea};
@@ -118,6 +117,14 @@ impl Robot {
                 *slot = v;
             }
         }
-        self.model.set_joint_dynamics(k, props).py()
+        // a value the model rejects is a bad argument here: ValueError, as from ChainBuilder
+        self.model
+            .set_joint_dynamics(k, props)
+            .map_err(|e| match e {
+                limbkin_core::Error::InvalidModel(m) => {
+                    pyo3::exceptions::PyValueError::new_err(m.to_string())
+                }
+                other => crate::errors::to_py_err(other),
+            })
     }
 }

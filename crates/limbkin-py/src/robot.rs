@@ -124,10 +124,10 @@ impl Robot {
         f_ext: Option<&Bound<'_, PyAny>>,
         reference_name: &str,
     ) -> PyResult<Option<Wrenches>> {
+        let r = reference_named("f_ext_reference", reference_name)?;
         let Some(f_ext) = f_ext.filter(|f| !f.is_none()) else {
             return Ok(None);
         };
-        let r = reference_named("f_ext_reference", reference_name)?;
         let dict = f_ext.cast::<pyo3::types::PyDict>().map_err(|_| {
             pyo3::exceptions::PyTypeError::new_err(
                 "f_ext: expected a dict {frame name: wrench (6,) or (B, 6)}",
@@ -249,7 +249,7 @@ impl Robot {
         tool: Option<&Bound<'_, PyAny>>,
         strict: bool,
     ) -> PyResult<Self> {
-        let convention = match convention.to_ascii_lowercase().as_str() {
+        let convention = match convention {
             "standard" => DhConvention::Standard,
             "modified" => DhConvention::Modified,
             other => {
@@ -471,17 +471,28 @@ impl Robot {
         let n = match n.filter(|n| !n.is_none()) {
             None => None,
             Some(v) => {
-                let count = (!v.is_instance_of::<pyo3::types::PyBool>())
-                    .then(|| v.extract::<i64>().ok())
-                    .flatten()
-                    .ok_or_else(|| {
-                        PyTypeError::new_err("n: expected an integer number of configurations")
-                    })?;
-                Some(usize::try_from(count).map_err(|_| {
-                    PyValueError::new_err(format!(
+                // ints and numpy integers (anything with __index__), not bools
+                let integer =
+                    !v.is_instance_of::<pyo3::types::PyBool>() && v.hasattr("__index__")?;
+                if !integer {
+                    return Err(PyTypeError::new_err(
+                        "n: expected an integer number of configurations",
+                    ));
+                }
+                let count: i128 = v.call_method0("__index__")?.extract().unwrap_or(i128::MAX);
+                if count < 0 {
+                    return Err(PyValueError::new_err(format!(
                         "n: expected a number of configurations >= 0, got {count}"
-                    ))
-                })?)
+                    )));
+                }
+                match usize::try_from(count).ok().filter(|&c| c <= 1 << 40) {
+                    Some(c) => Some(c),
+                    None => {
+                        return Err(PyValueError::new_err(format!(
+                            "n: {v} configurations are too many (at most 2**40)"
+                        )))
+                    }
+                }
             }
         };
         let pi = std::f64::consts::PI;
@@ -502,7 +513,16 @@ impl Robot {
         let rng = py
             .import("numpy")?
             .getattr("random")?
-            .call_method1("default_rng", (seed,))?;
+            .call_method1("default_rng", (seed,))
+            .map_err(|e| {
+                let text = e.value(py).to_string();
+                let named = format!("seed: as numpy.random.default_rng takes ({text})");
+                if e.is_instance_of::<PyValueError>(py) {
+                    PyValueError::new_err(named)
+                } else {
+                    PyTypeError::new_err(named)
+                }
+            })?;
         let (lo, hi) = (PyArray1::from_vec(py, lo), PyArray1::from_vec(py, hi));
         let size = match n {
             Some(n) => PyTuple::new(py, [n, self.model.dof()])?.into_any(),
@@ -588,13 +608,18 @@ fn urdf_options(
                 known.join(", ")
             )));
         }
-        let n: u64 = value
-            .extract()
-            .ok()
-            .filter(|_| !value.is_instance_of::<pyo3::types::PyBool>())
-            .ok_or_else(|| {
-                PyTypeError::new_err(format!("limits['{key}']: expected a non-negative integer"))
-            })?;
+        if value.is_instance_of::<pyo3::types::PyBool>()
+            || !value.is_instance_of::<pyo3::types::PyInt>()
+        {
+            return Err(PyTypeError::new_err(format!(
+                "limits['{key}']: expected a non-negative integer"
+            )));
+        }
+        let n: u64 = value.extract().map_err(|_| {
+            PyValueError::new_err(format!(
+                "limits['{key}']: expected a non-negative integer below 2**64, got {value}"
+            ))
+        })?;
         let too_big = || PyValueError::new_err(format!("limits['{key}']: {n} is too large"));
         match key.as_str() {
             "max_bytes" => l.max_bytes = usize::try_from(n).map_err(|_| too_big())?,

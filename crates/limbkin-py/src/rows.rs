@@ -15,12 +15,13 @@ use crate::convert::{batched_shape, output, vectors, writable, Input};
 use crate::declare::Array;
 use crate::robot::Robot;
 use limbkin_core::{Model, Workspace};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
-/// A per-state input beside `q`: its value (None: absent, its rows are empty slices), its
-/// name in messages and its width.
-pub(crate) type Extra<'a, 'py> = (Option<&'a Bound<'py, PyAny>>, &'static str, usize);
+/// A per-state input beside `q`: its value (an optional input absent or None: its rows
+/// are empty slices; a required one None: a `TypeError` naming it), its name in messages,
+/// its width, and whether it is required.
+pub(crate) type Extra<'a, 'py> = (Option<&'a Bound<'py, PyAny>>, &'static str, usize, bool);
 
 /// The checked inputs of a batched call: `q`, the others, and the batch.
 pub(crate) struct Rows<'py, const N: usize> {
@@ -41,8 +42,13 @@ impl<'py, const N: usize> Rows<'py, N> {
         let q = vectors(q, "q", dof)?;
         let mut batch = q.batch.map(|b| (b, "q"));
         let mut checked: [Option<Input<'py>>; N] = std::array::from_fn(|_| None);
-        for (slot, (value, name, width)) in checked.iter_mut().zip(extras) {
+        for (slot, (value, name, width, required)) in checked.iter_mut().zip(extras) {
             let Some(value) = value.filter(|v| !v.is_none()) else {
+                if required {
+                    return Err(PyTypeError::new_err(format!(
+                        "{name}: expected an array of shape ({width},) or (B, {width}), got None"
+                    )));
+                }
                 continue;
             };
             let input = vectors(value, name, width)?;

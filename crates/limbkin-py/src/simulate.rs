@@ -41,10 +41,16 @@ fn gains(
             ))),
         },
         Some(v) => {
-            if let Ok(x) = v.extract::<f64>() {
-                return Ok(DVector::from_element(n, x));
+            let values = match v.extract::<f64>() {
+                Ok(x) => vec![x; n],
+                Err(_) => fixed(v, name, &[n])?,
+            };
+            if let Some(i) = values.iter().position(|x| !x.is_finite()) {
+                return Err(PyValueError::new_err(format!(
+                    "{name}: NaN or inf at {name}[{i}]"
+                )));
             }
-            Ok(DVector::from_vec(fixed(v, name, &[n])?))
+            Ok(DVector::from_vec(values))
         }
     }
 }
@@ -57,13 +63,16 @@ impl Robot {
     /// `t_end` is not a whole number of steps, the last step is shorter and ends exactly at
     /// `t_end`. `torque`: None (zero), a number or (dof,) array (constant), a callable
     /// `f(t, q, qd) -> (dof,)`, "pd" (τ = kp (q_ref − q) + kd (qd_ref − qd)) or
-    /// "computed_torque" (τ = M (kp e + kd ė) + h); `kp`, `kd` (numbers or (dof,)),
-    /// `q_ref` (required) and `qd_ref` (default 0) are for those two only. `method`: "rk4"
+    /// "computed_torque" (τ = M (kp e + kd ė) + h); `kp`, `kd`,
+    /// `q_ref` (required) and `qd_ref` (default 0), each a number or (dof,), are for those two only. `method`: "rk4"
     /// or "semi_implicit_euler". `record_every=k` keeps the first sample, every k-th step
     /// and the last (memory: samples kept, not steps). Returns a dict with `t` (S,), `q`,
     /// `qd`, `qdd`, `tau` (S, dof); `tau` is the driving torque (without the passive
     /// part). A state that becomes non-finite raises `SimulationError` with its time.
-    #[pyo3(signature = (q0, qd0, t_end, dt, torque=None, method="rk4", kp=None, kd=None, q_ref=None, qd_ref=None, record_every=1))]
+    #[pyo3(
+        signature = (q0, qd0, t_end, dt, torque=None, method="rk4", kp=None, kd=None, q_ref=None, qd_ref=None, record_every=crate::analysis::IntArg(1)),
+        text_signature = "($self, q0, qd0, t_end, dt, torque=None, method=\"rk4\", kp=None, kd=None, q_ref=None, qd_ref=None, record_every=1)"
+    )]
     fn simulate<'py>(
         &self,
         py: Python<'py>,
@@ -77,7 +86,7 @@ impl Robot {
         kd: Option<&Bound<'py, PyAny>>,
         q_ref: Option<&Bound<'py, PyAny>>,
         qd_ref: Option<&Bound<'py, PyAny>>,
-        record_every: i64,
+        record_every: crate::analysis::IntArg,
     ) -> PyResult<Bound<'py, PyDict>> {
         let n = self.model.dof();
         let integrator = match method {
@@ -99,6 +108,7 @@ impl Robot {
                 "t_end: expected a finite time >= 0, got {t_end}"
             )));
         }
+        let record_every = record_every.0;
         if record_every < 1 {
             return Err(PyValueError::new_err(format!(
                 "record_every: expected an integer >= 1, got {record_every}"
@@ -146,14 +156,8 @@ impl Robot {
             Ok(PdController {
                 kp: gains(kp, "kp", n, None)?,
                 kd: gains(kd, "kd", n, None)?,
-                q_ref: match py_q_ref {
-                    Some(r) => DVector::from_vec(fixed(r, "q_ref", &[n])?),
-                    None => {
-                        return Err(PyValueError::new_err(
-                            "q_ref is required for this controller",
-                        ))
-                    }
-                },
+                // like the gains and qd_ref: a number (every joint) or a (dof,) array
+                q_ref: gains(py_q_ref, "q_ref", n, None)?,
                 qd_ref: gains(qd_ref, "qd_ref", n, Some(0.0))?,
             })
         };
@@ -166,10 +170,14 @@ impl Robot {
             },
             Some(t) if t.is_callable() => Torque::Callable(t.clone()),
             Some(t) => match t.extract::<f64>() {
-                Ok(x) => Torque::Constant(vec![x; n]),
-                Err(_) => Torque::Constant(fixed(t, "torque", &[n]).map_err(|_| {
-                    PyTypeError::new_err(format!("torque: expected None, a number, a ({n},) array, a callable, \"pd\" or \"computed_torque\""))
-                })?),
+                Ok(x) if x.is_finite() => Torque::Constant(vec![x; n]),
+                Ok(x) => return Err(PyValueError::new_err(format!("torque: expected a finite number, got {x}"))),
+                // an array: its shape and values checked by `fixed` (ValueError naming torque);
+                // anything that is not array-like: TypeError listing what torque may be
+                Err(_) if t.hasattr("__len__")? || t.hasattr("__array__")? => Torque::Constant(fixed(t, "torque", &[n])?),
+                Err(_) => return Err(PyTypeError::new_err(format!(
+                    "torque: expected None, a number, a ({n},) array, a callable, \"pd\" or \"computed_torque\""
+                ))),
             },
         };
         let callback_error: RefCell<Option<PyErr>> = RefCell::new(None);

@@ -152,7 +152,21 @@ const DH_KEYS: &[&str] = &[
 /// DH rows from a sequence of dicts.
 pub fn dh_rows(rows: &Bound<'_, PyAny>) -> PyResult<Vec<DhJoint<f64>>> {
     let mut out = Vec::new();
-    for (i, row) in rows.try_iter()?.enumerate() {
+    let items = rows
+        .try_iter()
+        .ok()
+        .filter(|_| !rows.is_instance_of::<pyo3::types::PyString>())
+        .ok_or_else(|| {
+            let kind = rows
+                .get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_default();
+            pyo3::exceptions::PyTypeError::new_err(format!(
+                "rows: expected a sequence of dicts (one per DH row), got {kind}"
+            ))
+        })?;
+    for (i, row) in items.enumerate() {
         let row = Row::new(&row?, format!("rows[{i}]"), DH_KEYS)?;
         let kind = row.string("type")?.ok_or_else(|| {
             PyValueError::new_err(format!("rows[{i}]: missing key \"type\" (\"R\" or \"P\")"))
