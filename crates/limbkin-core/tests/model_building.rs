@@ -396,3 +396,40 @@ mod mutated_urdfs {
         }
     }
 }
+
+#[test]
+fn finite_inputs_the_builder_would_overflow_are_rejected_or_normalized() {
+    // found by fuzzing (fuzz/regressions/dh_builder/f1–f3): each input valid alone, the
+    // model built from them failed its own check_consistency
+    let z = Vector3::z();
+    // F3: an axis of components below ~1e-154 (its squared norm underflows)
+    let mut m = ChainBuilder::<f64>::new()
+        .joint(
+            "j",
+            JointKind::Revolute,
+            SE3::identity(),
+            Vector3::new(3e-160, 0.0, 4e-160),
+        )
+        .build()
+        .expect("a tiny axis is a direction");
+    assert!((m.joints()[0].axis - Vector3::new(0.6, 0.0, 0.8)).norm() < 1e-15);
+    assert!(m.check_consistency().is_ok());
+    // F2: tip placement · tool overflows
+    let far = SE3::new(Matrix3::identity(), Vector3::new(1e308, 0.0, 0.0));
+    let err = ChainBuilder::<f64>::new()
+        .joint("j", JointKind::Revolute, SE3::identity(), z)
+        .frame("tip", far)
+        .tool(far)
+        .build()
+        .unwrap_err();
+    assert!(err.to_string().contains("tool"), "{err}");
+    // F1: two bodies whose summed mass overflows
+    let heavy = Inertia::new(1e308, Vector3::zeros(), Matrix3::identity());
+    let err = ChainBuilder::<f64>::new()
+        .joint("j", JointKind::Revolute, SE3::identity(), z)
+        .body("a", heavy)
+        .body("b", heavy)
+        .build()
+        .unwrap_err();
+    assert!(err.to_string().contains("joint \"j\""), "{err}");
+}

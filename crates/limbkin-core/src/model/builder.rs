@@ -314,6 +314,8 @@ impl<T: Real, S: Storage> ChainBuilder<T, S> {
             placement: tip.placement.compose(&self.tool),
             kind: FrameKind::Tool,
         };
+        // each rigid, their product may still overflow (found by fuzzing)
+        validate::rigid(|| Subject::Tool, &tool_frame.placement)?;
         push(&mut frames, tool_frame, "frames")?;
         let tool_frame = FrameId(frames.len() - 1);
 
@@ -335,6 +337,10 @@ impl<T: Real, S: Storage> ChainBuilder<T, S> {
                 let j = &mut self.joints[*parent - 1];
                 j.inertia += Inertia::new(inertia.mass, inertia.com, sym);
             }
+        }
+        // each body valid, their sum (or its symmetrization) may still overflow (fuzzing)
+        for j in self.joints.iter() {
+            validate::stored_inertia(&j.name, &j.inertia)?;
         }
         if self.strict {
             validate::strict(&diagnostics)?;

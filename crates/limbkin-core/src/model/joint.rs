@@ -75,7 +75,14 @@ impl<T: Real> Joint<T> {
         placement: SE3<T>,
         limits: JointLimits<T>,
     ) -> Self {
-        let axis = axis.normalize();
+        // scaled by its largest component first: an axis of components below ~1e-154 would
+        // underflow in the norm and come out not unit (found by fuzzing)
+        let largest = axis.amax();
+        let axis = if largest > T::zero() && largest.is_finite() {
+            (axis / largest).normalize()
+        } else {
+            axis.normalize()
+        };
         let (axis_kind, axis_sign) = classify_axis(&axis);
         Self {
             name,
