@@ -10,7 +10,7 @@ MATURIN     := $(VENV)/bin/maturin
 export VIRTUAL_ENV := $(abspath $(VENV))
 NO_STD_TARGET := thumbv7em-none-eabihf
 
-.PHONY: demo test develop rust-test no-std mcu python-test bench bench-cpp compare clean
+.PHONY: demo test soak develop rust-test no-std mcu python-test bench bench-cpp compare clean
 
 $(VENV)/.created:
 	$(PYTHON) -m venv $(VENV)
@@ -65,6 +65,11 @@ python-test: $(VENV)/.test-deps develop
 
 test: $(VENV)/.test-deps rust-test no-std mcu python-test
 
+# the random-model property tests at 10-25x their make-test size (minutes)
+soak: $(VENV)/.test-deps develop
+	LIMBKIN_SOAK=1 cargo test --release -p limbkin-core --test limbkin_core_tests random_models
+	LIMBKIN_SOAK=1 $(PY) -m pytest -q python/tests/test_random_models.py
+
 bench:
 	cargo bench -p limbkin-benches
 
@@ -85,3 +90,36 @@ compare: $(VENV)/.test-deps develop
 
 clean:
 	rm -rf $(VENV) target
+
+# cargo-fuzz targets of limbkin-core (fuzz/ is its own workspace; RELIABILITY-fuzzing.md).
+# Needs a nightly toolchain and cargo-fuzz; without them both targets say so and succeed.
+#   make fuzz         each target for FUZZ_SECONDS (new inputs kept in fuzz/target/corpus)
+#   make fuzz-smoke   each target over fuzz/corpus and fuzz/regressions, then briefly
+FUZZ_TARGETS       ?= urdf_bytes urdf_structured dh_builder algorithms
+FUZZ_SECONDS       ?= 300
+FUZZ_SMOKE_SECONDS ?= 20
+FUZZ_FLAGS         := -timeout=1 -rss_limit_mb=2048 -print_final_stats=1
+FUZZ_CHECK = \
+	if ! cargo +nightly --version >/dev/null 2>&1; then \
+		echo "$@: skipped: no nightly toolchain (rustup toolchain install nightly)"; exit 0; fi; \
+	if ! cargo +nightly fuzz --version >/dev/null 2>&1; then \
+		echo "$@: skipped: cargo-fuzz is not installed (cargo install cargo-fuzz)"; exit 0; fi
+
+.PHONY: fuzz fuzz-smoke
+
+fuzz:
+	@$(FUZZ_CHECK); \
+	cd fuzz && cargo +nightly fuzz build && for t in $(FUZZ_TARGETS); do \
+		mkdir -p target/corpus/$$t; \
+		cargo +nightly fuzz run $$t target/corpus/$$t corpus/$$t -- \
+			$(FUZZ_FLAGS) -max_total_time=$(FUZZ_SECONDS) || exit 1; \
+	done
+
+fuzz-smoke:
+	@$(FUZZ_CHECK); \
+	cd fuzz && cargo +nightly fuzz build && for t in $(FUZZ_TARGETS); do \
+		rm -rf target/smoke/$$t; mkdir -p target/smoke/$$t; \
+		r=; if [ -d regressions/$$t ]; then r=regressions/$$t; fi; \
+		cargo +nightly fuzz run $$t target/smoke/$$t corpus/$$t $$r -- \
+			$(FUZZ_FLAGS) -max_total_time=$(FUZZ_SMOKE_SECONDS) || exit 1; \
+	done
