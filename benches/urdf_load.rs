@@ -18,7 +18,11 @@ const INERTIAL: &str = r#"<inertial><mass value="0.5"/><origin xyz="0.1 0 0"/><i
 fn chain(links: usize, all_movable: bool) -> String {
     let mut s = String::from(r#"<robot name="long"><link name="l0"/>"#);
     for i in 1..=links {
-        let kind = if i == 1 || all_movable { "revolute" } else { "fixed" };
+        let kind = if i == 1 || all_movable {
+            "revolute"
+        } else {
+            "fixed"
+        };
         s.push_str(&format!(
             r#"<link name="l{i}">{INERTIAL}</link><joint name="j{i}" type="{kind}"><parent link="l{}"/><child link="l{i}"/><origin xyz="0 0 0.01" rpy="0.1 0 0"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
             i - 1
@@ -36,8 +40,14 @@ fn main() {
         .unwrap_or(20_000);
     println!("| document | links | bytes | load ms (median of 5) | µs per link |");
     println!("|---|---|---|---|---|");
-    for (label, movable) in [("1 revolute + fixed links", false), ("revolute joints only", true)] {
-        for links in [10, 100, 1_000, 5_000, 10_000, 20_000].into_iter().filter(|&n| n <= max) {
+    for (label, movable) in [
+        ("1 revolute + fixed links", false),
+        ("revolute joints only", true),
+    ] {
+        for links in [10, 100, 1_000, 5_000, 10_000, 20_000]
+            .into_iter()
+            .filter(|&n| n <= max)
+        {
             let xml = chain(links, movable);
             let mut times: Vec<f64> = (0..5)
                 .map(|_| {
