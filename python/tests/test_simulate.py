@@ -468,9 +468,7 @@ def test_jacobian_times_qd_is_the_frame_velocity(robot: limbkin.Robot, reference
 
 @pytest.mark.parametrize("reference", REFS)
 def test_frame_velocity(robot: limbkin.Robot, reference: str) -> None:
-    frame_velocity = getattr(robot, "frame_velocity", None)
-    if frame_velocity is None:
-        pytest.skip("Robot.frame_velocity is not exposed to Python (only limbkin-core has it)")
+    frame_velocity = robot.frame_velocity
     rng = np.random.default_rng(12)
     Q, QD = rng.uniform(-1, 1, (20, DOF)), rng.uniform(-1, 1, (20, DOF))
     for frame in [f for f in robot.frame_names if f != "base"] + [None]:
