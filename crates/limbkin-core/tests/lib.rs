@@ -11,6 +11,7 @@ mod dynamics;
 mod finite_differences;
 mod firmware_arm;
 mod ik;
+mod kernels;
 mod lecture_dynamics;
 mod linalg;
 mod model_building;

@@ -4,6 +4,7 @@ use crate::error::{check_state, Result};
 use crate::model::frame::FrameId;
 use crate::model::Model;
 use crate::spatial::se3::SE3;
+use crate::spatial::sincos::sin_cos_slice;
 use crate::storage::Storage;
 use crate::workspace::{KinematicsData, Workspace};
 use crate::Real;
@@ -32,6 +33,9 @@ pub fn forward_kinematics<T: Real, S: Storage>(
     Ok(())
 }
 
+/// Joints per chunk of `sin_cos` evaluations in [`forward_kinematics_unchecked`].
+const CHUNK: usize = 8;
+
 /// [`forward_kinematics`] without the input checks (the caller has checked `q`).
 #[inline]
 pub(crate) fn forward_kinematics_unchecked<T: Real, S: Storage>(
@@ -39,10 +43,21 @@ pub(crate) fn forward_kinematics_unchecked<T: Real, S: Storage>(
     kin: &mut KinematicsData<T, S>,
     q: &[T],
 ) {
-    for (i, joint) in model.joints().iter().enumerate() {
-        let li_m_i = joint.joint_placement(q[i]);
-        kin.o_m_i[i + 1] = kin.o_m_i[i].compose(&li_m_i);
-        kin.li_m_i[i + 1] = li_m_i;
+    // sin and cos of a chunk of joints first, then the chunk's products: a call inside
+    // the product loop would spill the running pose around it (every vector register is
+    // caller-saved) and put that on the joint-to-joint dependency chain (UR5 FK: 117 → 89 ns)
+    let mut o_m_i = kin.o_m_i[0];
+    let joints = model.joints();
+    for (k, (chunk, q)) in joints.chunks(CHUNK).zip(q.chunks(CHUNK)).enumerate() {
+        let (mut sin, mut cos) = ([T::zero(); CHUNK], [T::zero(); CHUNK]);
+        sin_cos_slice(q, &mut sin, &mut cos);
+        for (l, joint) in chunk.iter().enumerate() {
+            let i = k * CHUNK + l;
+            let li_m_i = joint.joint_placement_sin_cos(q[l], sin[l], cos[l]);
+            o_m_i = o_m_i.compose(&li_m_i);
+            kin.o_m_i[i + 1] = o_m_i;
+            kin.li_m_i[i + 1] = li_m_i;
+        }
     }
 }
 

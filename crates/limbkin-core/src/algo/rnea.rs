@@ -204,9 +204,10 @@ pub fn joint_reaction_wrenches<T: Real, S: Storage>(
         let (f, m) = (&ws.rnea.f[k + 1], &ws.kin.o_m_i[k + 1]);
         *o = match reference {
             Reference::Local => *f,
-            Reference::LocalWorldAligned => {
-                Force::new(m.rotation * f.linear, m.rotation * f.angular)
-            }
+            Reference::LocalWorldAligned => Force::new(
+                crate::spatial::mat3::mul_vec(&m.rotation, &f.linear),
+                crate::spatial::mat3::mul_vec(&m.rotation, &f.angular),
+            ),
             Reference::World => m.act_force(f),
         };
     }

@@ -3,7 +3,7 @@
 use crate::model::limits::JointLimits;
 use crate::model::name::Name;
 use crate::spatial::{
-    force::Force, inertia::Inertia, motion::Motion, rotation::rodrigues, se3::SE3,
+    force::Force, inertia::Inertia, mat3, motion::Motion, rotation::rodrigues, se3::SE3,
 };
 use crate::Real;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
@@ -138,7 +138,7 @@ impl<T: Real> Joint<T> {
             AxisKind::X => r.column(0) * self.axis_sign,
             AxisKind::Y => r.column(1) * self.axis_sign,
             AxisKind::Z => r.column(2) * self.axis_sign,
-            AxisKind::General => r * self.axis,
+            AxisKind::General => mat3::mul_vec(r, &self.axis),
         }
     }
 
@@ -238,29 +238,40 @@ impl<T: Real> Joint<T> {
     /// ```
     #[inline]
     pub fn joint_placement(&self, q: T) -> SE3<T> {
+        let (s, c) = q.sin_cos();
+        self.joint_placement_sin_cos(q, s, c)
+    }
+
+    /// [`joint_placement`](Self::joint_placement) with `(sin q, cos q)` given (forward
+    /// kinematics computes them for several joints first).
+    #[inline]
+    pub(crate) fn joint_placement_sin_cos(&self, q: T, s: T, c: T) -> SE3<T> {
         let p = &self.placement;
         match self.kind {
             JointKind::Revolute => {
-                let (s, c) = q.sin_cos();
                 let s = s * self.axis_sign;
                 let r = &p.rotation;
+                // entry by entry: nalgebra's column expressions cost ~10 % of UR5 FK
                 let rotation = match self.axis_kind {
                     // R · Rx(q): columns (r0, c r1 + s r2, -s r1 + c r2)
-                    AxisKind::X => {
-                        let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
-                        Matrix3::from_columns(&[c0.into(), c1 * c + c2 * s, c2 * c - c1 * s])
-                    }
+                    AxisKind::X => Matrix3::from_fn(|row, col| match col {
+                        0 => r[(row, 0)],
+                        1 => r[(row, 1)] * c + r[(row, 2)] * s,
+                        _ => r[(row, 2)] * c - r[(row, 1)] * s,
+                    }),
                     // R · Ry(q): columns (c r0 - s r2, r1, s r0 + c r2)
-                    AxisKind::Y => {
-                        let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
-                        Matrix3::from_columns(&[c0 * c - c2 * s, c1.into(), c0 * s + c2 * c])
-                    }
+                    AxisKind::Y => Matrix3::from_fn(|row, col| match col {
+                        0 => r[(row, 0)] * c - r[(row, 2)] * s,
+                        1 => r[(row, 1)],
+                        _ => r[(row, 0)] * s + r[(row, 2)] * c,
+                    }),
                     // R · Rz(q): columns (c r0 + s r1, -s r0 + c r1, r2)
-                    AxisKind::Z => {
-                        let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
-                        Matrix3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, c2.into()])
-                    }
-                    AxisKind::General => r * rodrigues(&self.axis, s, c),
+                    AxisKind::Z => Matrix3::from_fn(|row, col| match col {
+                        0 => r[(row, 0)] * c + r[(row, 1)] * s,
+                        1 => r[(row, 1)] * c - r[(row, 0)] * s,
+                        _ => r[(row, 2)],
+                    }),
+                    AxisKind::General => mat3::mul(r, &rodrigues(&self.axis, s, c)),
                 };
                 SE3 {
                     rotation,
@@ -269,7 +280,7 @@ impl<T: Real> Joint<T> {
             }
             JointKind::Prismatic => SE3 {
                 rotation: p.rotation,
-                translation: p.translation + p.rotation * (self.axis * q),
+                translation: p.translation + mat3::mul_vec(&p.rotation, &(self.axis * q)),
             },
         }
     }

@@ -2,6 +2,7 @@
 
 use crate::spatial::{
     force::Force,
+    mat3,
     motion::Motion,
     rotation::{rotate_symmetric, skew},
     se3::SE3,
@@ -74,7 +75,7 @@ impl<T: Real> Inertia<T> {
         let linear = (m.linear - self.com.cross(&m.angular)) * self.mass;
         Force {
             linear,
-            angular: self.rotational * m.angular + self.com.cross(&linear),
+            angular: mat3::mul_vec(&self.rotational, &m.angular) + self.com.cross(&linear),
         }
     }
 
@@ -86,7 +87,7 @@ impl<T: Real> Inertia<T> {
         Self {
             mass: self.mass,
             com: a_m_b.transform_point(&self.com),
-            rotational: r * self.rotational * r.transpose(),
+            rotational: mat3::mul_tr(&mat3::mul(r, &self.rotational), r),
         }
     }
 
@@ -98,7 +99,7 @@ impl<T: Real> Inertia<T> {
         Self {
             mass: self.mass,
             com: a_m_b.inverse_transform_point(&self.com),
-            rotational: r.transpose() * self.rotational * r,
+            rotational: mat3::mul(&mat3::tr_mul(r, &self.rotational), r),
         }
     }
 
@@ -219,7 +220,8 @@ impl<T: Real> OriginInertia<T> {
     pub fn mul_motion(&self, m: &Motion<T>) -> Force<T> {
         Force {
             linear: m.linear * self.mass - self.first_moment.cross(&m.angular),
-            angular: self.rotational * m.angular + self.first_moment.cross(&m.linear),
+            angular: mat3::mul_vec(&self.rotational, &m.angular)
+                + self.first_moment.cross(&m.linear),
         }
     }
 }

@@ -4,6 +4,8 @@
 
 pub mod force;
 pub mod inertia;
+pub mod mat3;
 pub mod motion;
 pub mod rotation;
 pub mod se3;
+pub mod sincos;

@@ -22,7 +22,7 @@ pub fn skew<T: Real>(v: &Vector3<T>) -> Matrix3<T> {
 /// result is exactly symmetric.
 #[inline]
 pub(crate) fn rotate_symmetric<T: Real>(r: &Matrix3<T>, s: &Matrix3<T>) -> Matrix3<T> {
-    let a = r * s;
+    let a = crate::spatial::mat3::mul(r, s);
     let mut out = Matrix3::zeros();
     for col in 0..3 {
         for row in 0..=col {

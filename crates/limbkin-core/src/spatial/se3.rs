@@ -2,6 +2,7 @@
 
 use crate::spatial::{
     force::Force,
+    mat3,
     motion::Motion,
     rotation::{rotate_symmetric, skew},
 };
@@ -98,8 +99,8 @@ impl<T: Real> SE3<T> {
     #[inline]
     pub fn compose(&self, other: &Self) -> Self {
         Self {
-            rotation: self.rotation * other.rotation,
-            translation: self.rotation * other.translation + self.translation,
+            rotation: mat3::mul(&self.rotation, &other.rotation),
+            translation: mat3::mul_vec(&self.rotation, &other.translation) + self.translation,
         }
     }
 
@@ -118,7 +119,7 @@ impl<T: Real> SE3<T> {
         let rt = self.rotation.transpose();
         Self {
             rotation: rt,
-            translation: -(rt * self.translation),
+            translation: -mat3::mul_vec(&rt, &self.translation),
         }
     }
 
@@ -131,23 +132,23 @@ impl<T: Real> SE3<T> {
     /// Relative transform `bMc = aMb⁻¹ * aMc` without forming the inverse.
     #[inline]
     pub fn inv_compose(&self, other: &Self) -> Self {
-        let rt = self.rotation.transpose();
+        let r = &self.rotation;
         Self {
-            rotation: rt * other.rotation,
-            translation: rt * (other.translation - self.translation),
+            rotation: mat3::tr_mul(r, &other.rotation),
+            translation: mat3::tr_mul_vec(r, &(other.translation - self.translation)),
         }
     }
 
     /// Maps a point given in `b` to `a`: `R x + p`.
     #[inline]
     pub fn transform_point(&self, x: &Vector3<T>) -> Vector3<T> {
-        self.rotation * x + self.translation
+        mat3::mul_vec(&self.rotation, x) + self.translation
     }
 
     /// Maps a point given in `a` to `b`: `Rᵀ (x - p)`.
     #[inline]
     pub fn inverse_transform_point(&self, x: &Vector3<T>) -> Vector3<T> {
-        self.rotation.tr_mul(&(x - self.translation))
+        mat3::tr_mul_vec(&self.rotation, &(x - self.translation))
     }
 
     /// Twist action `aXb · m_b`: `ω_a = R ω_b`, `v_a = R v_b + p × ω_a`.
@@ -155,9 +156,9 @@ impl<T: Real> SE3<T> {
     /// (Featherstone 2008, eq. 2.24, in `[linear; angular]` order.)
     #[inline]
     pub fn act_motion(&self, m: &Motion<T>) -> Motion<T> {
-        let angular = self.rotation * m.angular;
+        let angular = mat3::mul_vec(&self.rotation, &m.angular);
         Motion {
-            linear: self.rotation * m.linear + self.translation.cross(&angular),
+            linear: mat3::mul_vec(&self.rotation, &m.linear) + self.translation.cross(&angular),
             angular,
         }
     }
@@ -166,20 +167,21 @@ impl<T: Real> SE3<T> {
     #[inline]
     pub fn act_inv_motion(&self, m: &Motion<T>) -> Motion<T> {
         Motion {
-            linear: self
-                .rotation
-                .tr_mul(&(m.linear - self.translation.cross(&m.angular))),
-            angular: self.rotation.tr_mul(&m.angular),
+            linear: mat3::tr_mul_vec(
+                &self.rotation,
+                &(m.linear - self.translation.cross(&m.angular)),
+            ),
+            angular: mat3::tr_mul_vec(&self.rotation, &m.angular),
         }
     }
 
     /// Wrench action `aX*b · f_b`: `f_a = R f_b`, `n_a = R n_b + p × f_a`.
     #[inline]
     pub fn act_force(&self, f: &Force<T>) -> Force<T> {
-        let linear = self.rotation * f.linear;
+        let linear = mat3::mul_vec(&self.rotation, &f.linear);
         Force {
             linear,
-            angular: self.rotation * f.angular + self.translation.cross(&linear),
+            angular: mat3::mul_vec(&self.rotation, &f.angular) + self.translation.cross(&linear),
         }
     }
 
@@ -187,10 +189,11 @@ impl<T: Real> SE3<T> {
     #[inline]
     pub fn act_inv_force(&self, f: &Force<T>) -> Force<T> {
         Force {
-            linear: self.rotation.tr_mul(&f.linear),
-            angular: self
-                .rotation
-                .tr_mul(&(f.angular - self.translation.cross(&f.linear))),
+            linear: mat3::tr_mul_vec(&self.rotation, &f.linear),
+            angular: mat3::tr_mul_vec(
+                &self.rotation,
+                &(f.angular - self.translation.cross(&f.linear)),
+            ),
         }
     }
 
@@ -231,12 +234,12 @@ impl<T: Real> SE3<T> {
         let block = |r0: usize, c0: usize| Matrix3::from_fn(|r, c| i6[(r0 + r, c0 + c)]);
         let (a, b, c) = (block(0, 0), block(0, 3), block(3, 3));
         let a1 = rotate_symmetric(r, &a);
-        let b1 = r * b * r.transpose();
+        let b1 = mat3::mul_tr(&mat3::mul(r, &b), r);
         let c1 = rotate_symmetric(r, &c);
         let p = skew(&self.translation);
-        let upper_right = b1 - a1 * p;
-        let pb = p * b1;
-        let pap = p * a1 * p;
+        let upper_right = b1 - mat3::mul(&a1, &p);
+        let pb = mat3::mul(&p, &b1);
+        let pap = mat3::mul(&mat3::mul(&p, &a1), &p);
         let mut out = Matrix6::zeros();
         for col in 0..3 {
             for row in 0..3 {
