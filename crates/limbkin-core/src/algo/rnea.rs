@@ -42,14 +42,21 @@ pub(crate) fn rnea_unchecked<T: Real, S: Storage>(
     f_ext: &[ExternalWrench<T>],
 ) -> Result<()> {
     forward_kinematics_unchecked(model, kin, q);
-    gather_external(model, kin, f_ext, &mut ws.f_ext)?;
-    kin.v[0] = Motion::zero();
-    kin.a[0] = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
+    let external = !f_ext.is_empty();
+    if external {
+        gather_external(model, kin, f_ext, &mut ws.f_ext)?;
+    }
+    // v, a and the carried wrench stay in locals from joint to joint: the loop-carried
+    // chain then runs in registers, not through stores and loads of the workspace
+    let mut v = Motion::zero();
+    let mut a = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
+    kin.v[0] = v;
+    kin.a[0] = a;
     for (k, joint) in model.joints().iter().enumerate() {
         let i = k + 1;
         let x = &kin.li_m_i[i];
-        let mut v = x.act_inv_motion(&kin.v[i - 1]);
-        let mut a = x.act_inv_motion(&kin.a[i - 1]);
+        v = x.act_inv_motion(&v);
+        a = x.act_inv_motion(&a);
         if let Some(qd) = qd {
             joint.add_subspace(&mut v, qd[k]);
             a += joint.cross_subspace(&v, qd[k]);
@@ -58,21 +65,27 @@ pub(crate) fn rnea_unchecked<T: Real, S: Storage>(
             joint.add_subspace(&mut a, qdd[k]);
         }
         let inertia = &joint.inertia;
-        ws.f[i] = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v)) - ws.f_ext[i];
+        let mut f = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
+        if external {
+            f = f - ws.f_ext[i];
+        }
+        ws.f[i] = f;
         kin.v[i] = v;
         kin.a[i] = a;
     }
-    ws.f[0] = Force::zero();
+    let mut carried = Force::zero(); // the child's wrench, in this joint's frame
     for (k, joint) in model.joints().iter().enumerate().rev() {
         let i = k + 1;
-        let mut tau = joint.project_force(&ws.f[i]);
+        let f = ws.f[i] + carried;
+        let mut tau = joint.project_force(&f);
         if let Some(qdd) = qdd {
             tau += joint.armature * qdd[k];
         }
         ws.tau[k] = tau;
-        let f_parent = kin.li_m_i[i].act_force(&ws.f[i]);
-        ws.f[i - 1] += f_parent;
+        ws.f[i] = f;
+        carried = kin.li_m_i[i].act_force(&f);
     }
+    ws.f[0] = carried;
     Ok(())
 }
 
