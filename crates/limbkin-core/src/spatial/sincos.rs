@@ -83,15 +83,18 @@ pub fn sin_cos_lanes(x: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
         let quadrant = t.to_bits();
         let r = ((xl - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
         let z = r * r;
-        let ps = S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5]))));
-        let pc = C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5]))));
+        // Estrin's scheme (pairs, then z², z⁴): three dependent steps instead of Horner's
+        // five; forward kinematics waits on the first pair before its product chain starts
+        let (z2, z4) = (z * z, z * z * (z * z));
+        let ps = (S[0] + z * S[1]) + z2 * (S[2] + z * S[3]) + z4 * (S[4] + z * S[5]);
+        let pc = (C[0] + z * C[1]) + z2 * (C[2] + z * C[3]) + z4 * (C[4] + z * C[5]);
         // sin r has the sign of r (|r z ps| < |r|); copying it keeps sin(−0) = −0, which
         // r + r z ps alone would round to +0 (bit operations: no branch, no compare)
         let s = (r + r * z * ps).copysign(r);
         // 1 − z/2 with its rounding error put back (as fdlibm's __kernel_cos does)
         let hz = 0.5 * z;
         let w = 1.0 - hz;
-        let c = w + (((1.0 - w) - hz) + z * z * pc);
+        let c = w + (((1.0 - w) - hz) + z2 * pc);
         // quadrant k mod 4: swap when k is odd, negate sin when k & 2, cos when (k + 1) & 2
         let swap = 0u64.wrapping_sub(quadrant & 1);
         let (sb, cb) = (s.to_bits(), c.to_bits());
