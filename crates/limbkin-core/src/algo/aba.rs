@@ -88,17 +88,23 @@ pub(crate) fn aba_unchecked<T: Real, S: Storage>(
     tau_offset: Option<&[T]>,
 ) -> Result<()> {
     forward_kinematics_unchecked(model, kin, q);
-    gather_external(model, kin, f_ext, &mut aba.f_ext)?;
+    let external = !f_ext.is_empty();
+    if external {
+        gather_external(model, kin, f_ext, &mut aba.f_ext)?;
+    }
     let joints = model.joints();
     let n = model.dof();
-    kin.v[0] = Motion::zero();
+    // v (and a in the last pass) stay in locals along the chain, as in RNEA
+    let mut v = Motion::zero();
+    kin.v[0] = v;
     for i in 1..=n {
         let joint = &joints[i - 1];
-        let mut v = kin.li_m_i[i].act_inv_motion(&kin.v[i - 1]);
+        v = kin.li_m_i[i].act_inv_motion(&v);
         joint.add_subspace(&mut v, qd[i - 1]);
         aba.c[i] = joint.cross_subspace(&v, qd[i - 1]);
         aba.ia[i] = joint.inertia.matrix();
-        aba.pa[i] = v.cross_force(&joint.inertia.mul_motion(&v)) - aba.f_ext[i];
+        let bias = v.cross_force(&joint.inertia.mul_motion(&v));
+        aba.pa[i] = if external { bias - aba.f_ext[i] } else { bias };
         kin.v[i] = v;
     }
     for i in (1..=n).rev() {
@@ -115,9 +121,10 @@ pub(crate) fn aba_unchecked<T: Real, S: Storage>(
             aba.pa[i - 1] += pa_parent;
         }
     }
-    kin.a[0] = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
+    let mut a = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
+    kin.a[0] = a;
     for i in 1..=n {
-        let mut a = kin.li_m_i[i].act_inv_motion(&kin.a[i - 1]) + aba.c[i];
+        a = kin.li_m_i[i].act_inv_motion(&a) + aba.c[i];
         let qdd = (aba.u[i - 1] - a.dot(&aba.u_force[i])) / aba.d[i - 1];
         aba.qdd[i - 1] = qdd;
         joints[i - 1].add_subspace(&mut a, qdd);
