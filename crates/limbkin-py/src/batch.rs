@@ -103,28 +103,17 @@ const MIN_ROWS_PER_TASK: usize = 64;
 /// hold up the call, few enough that workspaces and task hand-offs cost nothing per row.
 const TASKS_PER_THREAD: usize = 4;
 
-/// The workspace kept for reuse by single calls, boxed (the struct is large). A call
-/// computes with it under the lock: one lock/unlock per call; single calls hold the GIL,
-/// so they never contend — a caller that finds the lock taken (free-threaded Python, or
-/// a poisoned lock) computes with a workspace of its own instead of waiting.
+/// Where single calls and batch tasks get their workspace: this thread's, kept between
+/// calls ([`crate::scratch::with_workspace`]). A unit type, so that every call site names
+/// the robot's pool as before; it keeps no state per robot.
 #[derive(Default)]
-pub struct WorkspacePool(Mutex<Option<Box<Workspace<f64>>>>);
+pub struct WorkspacePool;
 
 impl WorkspacePool {
-    /// Runs `f` with the kept workspace of `model` (made on first use), or a fresh one.
+    /// Runs `f` with this thread's kept workspace for `model` (made on first use).
+    #[inline]
     pub fn with<R>(&self, model: &Model<f64>, f: impl FnOnce(&mut Workspace<f64>) -> R) -> R {
-        let fits = |w: &Workspace<f64>| {
-            w.dof() == model.dof() && w.kin.o_m_f.len() == model.frames().len()
-        };
-        if let Ok(mut kept) = self.0.try_lock() {
-            let ws = match kept.take() {
-                Some(w) if fits(&w) => w,
-                _ => Box::new(Workspace::new(model)),
-            };
-            let ws = kept.insert(ws);
-            return f(ws);
-        }
-        f(&mut Workspace::new(model))
+        crate::scratch::with_workspace(model, f)
     }
 }
 
@@ -190,12 +179,13 @@ where
                 out.par_chunks_mut(stride * rows_per_task)
                     .enumerate()
                     .try_for_each(|(task, chunk)| {
-                        let mut ws = Workspace::new(model);
                         let first = task * rows_per_task;
-                        chunk
-                            .chunks_exact_mut(stride)
-                            .enumerate()
-                            .try_for_each(|(k, out_row)| row(&mut ws, first + k, out_row))
+                        crate::scratch::with_workspace(model, |ws| {
+                            chunk
+                                .chunks_exact_mut(stride)
+                                .enumerate()
+                                .try_for_each(|(k, out_row)| row(ws, first + k, out_row))
+                        })
                     })
             })
         } else {
@@ -326,7 +316,9 @@ where
                         .zip(out_b.par_chunks_mut(stride_b * per_task))
                         .enumerate()
                         .try_for_each(|(task, (a, b))| {
-                            serial(cancel, &mut Workspace::new(model), task * per_task, a, b)
+                            crate::scratch::with_workspace(model, |ws| {
+                                serial(cancel, ws, task * per_task, a, b)
+                            })
                         })
                 })
             }

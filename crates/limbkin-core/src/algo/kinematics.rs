@@ -93,9 +93,9 @@ pub fn frame_placement<T: Real, S: Storage>(
     q: &[T],
     frame: FrameId,
 ) -> Result<SE3<T>> {
-    model.frame(frame)?;
+    let f = model.frame(frame)?;
     forward_kinematics(model, ws, q)?;
-    let pose = ws.frame_placement(model, frame);
+    let pose = ws.kin.o_m_i[f.parent].compose(&f.placement);
     ws.kin.o_m_f[frame.0] = pose;
     Ok(pose)
 }

@@ -8,4 +8,6 @@ pub mod mat3;
 pub mod motion;
 pub mod rotation;
 pub mod se3;
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+pub(crate) mod simd;
 pub mod sincos;

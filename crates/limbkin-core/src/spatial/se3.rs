@@ -98,6 +98,10 @@ impl<T: Real> SE3<T> {
     /// Composition `aMc = aMb * bMc`.
     #[inline]
     pub fn compose(&self, other: &Self) -> Self {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+        if let Some(c) = crate::spatial::simd::compose(self, other) {
+            return c;
+        }
         Self {
             rotation: mat3::mul(&self.rotation, &other.rotation),
             translation: mat3::mul_vec(&self.rotation, &other.translation) + self.translation,
