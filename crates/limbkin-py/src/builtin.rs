@@ -79,7 +79,7 @@ fn builtin(name: &str, params: Option<&Bound<'_, PyDict>>) -> PyResult<Robot> {
     // doubtful inertias are the sources' own, documented with each model
     Ok(Robot {
         model,
-        pool: WorkspacePool::default(),
+        pool: WorkspacePool,
     })
 }
 

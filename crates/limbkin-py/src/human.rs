@@ -130,7 +130,7 @@ fn robot(model: limbkin_core::Result<Model<f64, DefaultStorage>>) -> PyResult<Ro
     // point mass on purpose) without a warning
     Ok(Robot {
         model: model.py()?,
-        pool: WorkspacePool::default(),
+        pool: WorkspacePool,
     })
 }
 

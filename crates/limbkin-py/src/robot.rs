@@ -80,7 +80,7 @@ impl Robot {
         }
         Ok(Self {
             model,
-            pool: WorkspacePool::default(),
+            pool: WorkspacePool,
         })
     }
 
@@ -292,7 +292,7 @@ impl Robot {
             .map_err(|e| invalid(e.to_string()))?;
         Ok(Self {
             model,
-            pool: WorkspacePool::default(),
+            pool: WorkspacePool,
         })
     }
 
