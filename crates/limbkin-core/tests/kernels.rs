@@ -118,3 +118,56 @@ fn written_out_3x3_products_equal_nalgebra() {
         assert!((mat3::tr_mul_vec(&a, &v) - a.transpose() * v).amax() <= 1e-15);
     }
 }
+
+/// `(A B)_rc = (A_r0 B_0c + A_r1 B_1c) + A_r2 B_2c`: the order every kernel sums in.
+fn sum3(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+#[test]
+fn products_are_bit_identical_to_the_scalar_sums_they_replace() {
+    // the SSE2 kernels (x86-64) and the portable code must give the same bits: results do
+    // not depend on the machine's SIMD
+    let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+    for _ in 0..2000 {
+        let a = Matrix3::<f64>::from_fn(|_, _| rng.gen_range(-3.0..3.0));
+        let b = Matrix3::<f64>::from_fn(|_, _| rng.gen_range(-3.0..3.0));
+        let v = Vector3::<f64>::from_fn(|_, _| rng.gen_range(-3.0..3.0));
+        let row = |m: &Matrix3<f64>, r: usize| [m[(r, 0)], m[(r, 1)], m[(r, 2)]];
+        let col = |m: &Matrix3<f64>, c: usize| [m[(0, c)], m[(1, c)], m[(2, c)]];
+        let ab = mat3::mul(&a, &b);
+        let abt = mat3::mul_tr(&a, &b);
+        let av = mat3::mul_vec(&a, &v);
+        for r in 0..3 {
+            assert_eq!(av[r].to_bits(), sum3(row(&a, r), [v.x, v.y, v.z]).to_bits());
+            for c in 0..3 {
+                assert_eq!(ab[(r, c)].to_bits(), sum3(row(&a, r), col(&b, c)).to_bits());
+                assert_eq!(
+                    abt[(r, c)].to_bits(),
+                    sum3(row(&a, r), row(&b, c)).to_bits()
+                );
+            }
+        }
+        let (pa, pb) = (Vector3::from_fn(|_, _| rng.gen_range(-2.0..2.0)), v);
+        let (ma, mb) = (limbkin_core::SE3::new(a, pa), limbkin_core::SE3::new(b, pb));
+        let m = ma.compose(&mb);
+        for r in 0..3 {
+            let t = sum3(row(&a, r), [pb.x, pb.y, pb.z]) + pa[r];
+            assert_eq!(m.translation[r].to_bits(), t.to_bits());
+            for c in 0..3 {
+                assert_eq!(m.rotation[(r, c)].to_bits(), ab[(r, c)].to_bits());
+            }
+        }
+    }
+}
+
+#[test]
+fn f32_products_take_the_portable_path_and_agree() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(9);
+    for _ in 0..200 {
+        let a = Matrix3::<f32>::from_fn(|_, _| rng.gen_range(-3.0..3.0));
+        let b = Matrix3::<f32>::from_fn(|_, _| rng.gen_range(-3.0..3.0));
+        assert!((mat3::mul(&a, &b) - a * b).amax() <= 1e-5);
+        assert!((mat3::mul_tr(&a, &b) - a * b.transpose()).amax() <= 1e-5);
+    }
+}

@@ -4,7 +4,8 @@
 //! `gemv` loops; for these sizes that is about twice the instructions of the sums written
 //! out (measured on forward kinematics: 95 ns against 75 ns per UR5 call, BENCHMARKS.md
 //! "2026-12-14: the 3×3 products written out"). Every hot product in `spatial` and `algo`
-//! goes through these. Each is the plain definition, `(AB)_rc = Σ_k A_rk B_kc`, summed in
+//! goes through these; on x86-64 the `f64` ones run as SSE2 kernels ([`super::simd`],
+//! the same sums in the same order). Each is the plain definition, `(AB)_rc = Σ_k A_rk B_kc`, summed in
 //! the order `k = 0, 1, 2`, so results equal nalgebra's to rounding.
 
 use crate::Real;
@@ -20,6 +21,10 @@ use nalgebra::{Matrix3, Vector3};
 /// ```
 #[inline(always)]
 pub fn mul<T: Real>(a: &Matrix3<T>, b: &Matrix3<T>) -> Matrix3<T> {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    if let Some(m) = super::simd::mul(a, b) {
+        return m;
+    }
     Matrix3::from_fn(|r, c| a[(r, 0)] * b[(0, c)] + a[(r, 1)] * b[(1, c)] + a[(r, 2)] * b[(2, c)])
 }
 
@@ -32,6 +37,10 @@ pub fn tr_mul<T: Real>(a: &Matrix3<T>, b: &Matrix3<T>) -> Matrix3<T> {
 /// `A Bᵀ`.
 #[inline(always)]
 pub fn mul_tr<T: Real>(a: &Matrix3<T>, b: &Matrix3<T>) -> Matrix3<T> {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    if let Some(m) = super::simd::mul_tr(a, b) {
+        return m;
+    }
     Matrix3::from_fn(|r, c| a[(r, 0)] * b[(c, 0)] + a[(r, 1)] * b[(c, 1)] + a[(r, 2)] * b[(c, 2)])
 }
 
@@ -47,6 +56,10 @@ pub fn mul_tr<T: Real>(a: &Matrix3<T>, b: &Matrix3<T>) -> Matrix3<T> {
 /// ```
 #[inline(always)]
 pub fn mul_vec<T: Real>(a: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    if let Some(m) = super::simd::mul_vec(a, v) {
+        return m;
+    }
     Vector3::new(
         a[(0, 0)] * v.x + a[(0, 1)] * v.y + a[(0, 2)] * v.z,
         a[(1, 0)] * v.x + a[(1, 1)] * v.y + a[(1, 2)] * v.z,

@@ -22,14 +22,12 @@ pub fn skew<T: Real>(v: &Vector3<T>) -> Matrix3<T> {
 /// result is exactly symmetric.
 #[inline]
 pub(crate) fn rotate_symmetric<T: Real>(r: &Matrix3<T>, s: &Matrix3<T>) -> Matrix3<T> {
-    let a = crate::spatial::mat3::mul(r, s);
-    let mut out = Matrix3::zeros();
+    use crate::spatial::mat3;
+    // (R S) Rᵀ whole (a vector kernel on x86-64), then the upper triangle mirrored
+    let mut out = mat3::mul_tr(&mat3::mul(r, s), r);
     for col in 0..3 {
-        for row in 0..=col {
-            let x =
-                a[(row, 0)] * r[(col, 0)] + a[(row, 1)] * r[(col, 1)] + a[(row, 2)] * r[(col, 2)];
-            out[(row, col)] = x;
-            out[(col, row)] = x;
+        for row in 0..col {
+            out[(col, row)] = out[(row, col)];
         }
     }
     out
