@@ -406,17 +406,29 @@ impl RowValue for &DVector<f64> {
     }
 }
 
-/// A joint-space matrix (dof, dof), e.g. M(q).
+/// A joint-space matrix (dof, dof), e.g. the Coriolis matrix.
 impl RowValue for &DMatrix<f64> {
     fn write(self, row: &mut [f64]) {
-        write_row_major(self.nrows(), self.ncols(), |r, c| self[(r, c)], row);
+        write_row_major(self.as_slice(), self.nrows(), self.ncols(), row);
+    }
+}
+
+/// A matrix that is exactly symmetric — both triangles written from the same numbers, as
+/// `crba` writes M(q) — so its column-major storage is already its row-major layout: one
+/// copy instead of a transposition (for M of 7 joints, ~10 ns a row).
+pub(crate) struct Symmetric<'a>(pub &'a DMatrix<f64>);
+
+impl RowValue for Symmetric<'_> {
+    fn write(self, row: &mut [f64]) {
+        debug_assert!(self.0 == &self.0.transpose(), "Symmetric: not symmetric");
+        row.copy_from_slice(self.0.as_slice());
     }
 }
 
 /// A 6 × dof Jacobian.
 impl RowValue for &Matrix6xX<f64> {
     fn write(self, row: &mut [f64]) {
-        write_row_major(6, self.ncols(), |r, c| self[(r, c)], row);
+        write_row_major(self.as_slice(), 6, self.ncols(), row);
     }
 }
 
@@ -443,10 +455,13 @@ impl RowValue for &[SE3<f64>] {
     }
 }
 
-fn write_row_major(rows: usize, cols: usize, at: impl Fn(usize, usize) -> f64, out: &mut [f64]) {
-    for r in 0..rows {
-        for c in 0..cols {
-            out[r * cols + c] = at(r, c);
+/// A column-major `rows × cols` matrix into `out`, row-major: column by column from the
+/// contiguous storage (no index checks per entry against the matrix's dimensions).
+fn write_row_major(col_major: &[f64], rows: usize, cols: usize, out: &mut [f64]) {
+    let out = &mut out[..rows * cols];
+    for (c, column) in col_major.chunks_exact(rows).enumerate() {
+        for (r, &x) in column.iter().enumerate() {
+            out[r * cols + c] = x;
         }
     }
 }

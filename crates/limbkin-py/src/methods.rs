@@ -13,7 +13,7 @@
 //! the base origin).
 
 use crate::analysis::wrench_from_torques;
-use crate::declare::batched_methods;
+use crate::declare::{batched_methods, Symmetric};
 use crate::dynamics::{reaction_wrenches, MinvMethod};
 use limbkin_core::algo::aba::{aba, forward_dynamics, minv};
 use limbkin_core::algo::cholesky::minv_cholesky;
@@ -90,7 +90,7 @@ batched_methods! {
     fn static_torques(q; f_ext) -> [dof] = |m, ws| static_torques(m, ws, q, f_ext);
 
     /// mass_matrix(q, out=None) -> (dof, dof) or (B, dof, dof): M(q) by CRBA, full and symmetric.
-    fn mass_matrix(q) -> [dof, dof] = |m, ws| crba(m, ws, q);
+    fn mass_matrix(q) -> [dof, dof] = |m, ws| crba(m, ws, q).map(Symmetric);
 
     /// minv(q, method="aba", out=None) -> (dof, dof) or (B, dof, dof): M(q)⁻¹.
     ///
