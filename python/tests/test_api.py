@@ -402,6 +402,15 @@ def test_out_is_written_in_place_and_returned(panda: Robot, method: str) -> None
         assert np.array_equal(out, compute(panda, method, pick(s, index)))
 
 
+def unaligned(shape: tuple[int, ...]) -> Array:
+    """A C-contiguous float64 array of ``shape`` at an odd byte offset (not aligned), 7.0."""
+    n = int(np.prod(shape))
+    a = np.frombuffer(bytearray(8 * n + 1), dtype=np.float64, offset=1, count=n).reshape(shape)
+    a[...] = 7.0
+    assert not a.flags.aligned and a.flags.c_contiguous
+    return a
+
+
 @pytest.mark.parametrize("method", WITH_OUT)
 def test_bad_out_raises_and_is_left_untouched(panda: Robot, method: str) -> None:
     s = states(panda, 3, seed=6)
@@ -411,6 +420,7 @@ def test_bad_out_raises_and_is_left_untouched(panda: Robot, method: str) -> None
     read_only = np.full(shape, 7.0)
     read_only.flags.writeable = False
     cases: list[tuple[Any, type[Exception], str]] = [
+        (unaligned(shape), ValueError, "out: expected an aligned array"),
         (np.full(item, 7.0), ValueError, rf"out: expected shape {re.escape(str(shape))}, got {re.escape(str(item))}"),
         (np.full((4, *item), 7.0), ValueError, r"out: expected shape \(3, .*got \(4, "),
         (np.full(shape, 7.0, dtype=np.float32), TypeError, "out: expected a float64 numpy array"),
@@ -439,6 +449,7 @@ def test_bad_out_of_a_single_state_raises_and_is_left_untouched(panda: Robot, me
                           else np.full((2 * item[0],), 7.0)[::2])
     cases: list[tuple[Any, type[Exception], str]] = [
         (read_only, ValueError, "out: cannot write the array"),
+        (unaligned(item), ValueError, "out: expected an aligned array"),
         (fortran_or_strided, ValueError, "out: expected a C-contiguous array"),
         (np.full(item, 7.0, dtype=np.float32), TypeError, "out: expected a float64 numpy array"),
         (np.full((1, *item), 7.0), ValueError, "out: expected shape"),
@@ -471,6 +482,10 @@ def test_single_state_fast_path_equals_the_general_path(panda: Robot, method: st
     as_list = compute(panda, method, {k: v.tolist() for k, v in s.items()})
     strided = compute(panda, method, {k: np.repeat(v, 2)[::2] for k, v in s.items()})
     assert np.array_equal(fast, as_list) and np.array_equal(fast, strided)
+    odd = {k: unaligned(v.shape) for k, v in s.items()}
+    for k, v in s.items():
+        odd[k][...] = v
+    assert np.array_equal(fast, compute(panda, method, odd))  # not aligned: the general path
     as_f32 = compute(panda, method, {k: v.astype(np.float32) for k, v in s.items()})
     again = compute(panda, method, {k: v.astype(np.float32).astype(np.float64) for k, v in s.items()})
     assert np.array_equal(as_f32, again)

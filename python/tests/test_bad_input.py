@@ -220,6 +220,12 @@ def variants(q: Array) -> dict[str, Any]:
     tall[::2] = q
     read_only = q.copy()
     read_only.flags.writeable = False
+    # float64 at an odd byte offset: C-contiguous but not aligned (numpy's flags.aligned
+    # False); it once reached a Rust panic ("inputs are made C-contiguous: AsSliceError")
+    unaligned = np.frombuffer(bytearray(q.nbytes + 1), dtype=np.float64, offset=1,
+                              count=q.size).reshape(q.shape)
+    unaligned[...] = q
+    assert not unaligned.flags.aligned and unaligned.flags.c_contiguous
     return {
         "fortran": np.asfortranarray(q),
         "strided_columns": wide[:, ::2],
@@ -230,6 +236,7 @@ def variants(q: Array) -> dict[str, Any]:
         "tuple": tuple(map(tuple, q.tolist())),
         "big_endian": q.astype(">f8"),
         "read_only": read_only,
+        "unaligned": unaligned,
     }
 
 

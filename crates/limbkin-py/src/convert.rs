@@ -1,10 +1,9 @@
 //! numpy ⇄ Rust: one conversion per argument, shape and value checks with messages that
 //! name the argument, the expected and the received shape.
 
-use numpy::npyffi::{_PyArray_GET_ITEM_DATA, NPY_ARRAY_WRITEABLE};
+use numpy::npyffi::{_PyArray_GET_ITEM_DATA, NPY_ARRAY_ALIGNED, NPY_ARRAY_WRITEABLE};
 use numpy::{
-    PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn,
-    PyUntypedArrayMethods,
+    PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -50,7 +49,7 @@ pub fn as_float_array<'py>(
     name: &str,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
-        if a.is_c_contiguous() {
+        if a.is_c_contiguous() && is_aligned(a) {
             return Ok(a.clone());
         }
     }
@@ -85,13 +84,27 @@ pub fn as_float_array<'py>(
             )));
         }
     }
+    // C-contiguous and aligned: `ascontiguousarray` alone returns an unaligned buffer as it
+    // is (a float64 view at an odd byte offset), which cannot be read as `&[f64]`
     let kwargs = PyDict::new(py);
     kwargs.set_item("dtype", np.getattr("float64")?)?;
-    let arr = np.call_method("ascontiguousarray", (arr,), Some(&kwargs))?;
+    kwargs.set_item("requirements", "CA")?;
+    let arr = np.call_method("require", (arr,), Some(&kwargs))?;
     Ok(arr.cast_into::<PyArrayDyn<f64>>()?)
 }
 
+/// Whether the array's data is aligned for its dtype (numpy's `flags.aligned`).
+#[allow(unsafe_code)] // reads the array's flags
+fn is_aligned(a: &Bound<'_, PyArrayDyn<f64>>) -> bool {
+    // SAFETY: reading the flags field of a live array object.
+    unsafe { (*_PyArray_GET_ITEM_DATA(a.as_array_ptr())).flags & NPY_ARRAY_ALIGNED != 0 }
+}
+
 pub(crate) fn check_finite(name: &str, data: &[f64], width: usize) -> PyResult<()> {
+    // x·0 is 0 for a finite x and NaN for ±inf or NaN: one branch for the common case
+    if data.iter().fold(0.0, |acc, &x| acc + x * 0.0) == 0.0 {
+        return Ok(());
+    }
     if let Some(i) = data.iter().position(|x| !x.is_finite()) {
         let at = if data.len() > width {
             format!("[{}, {}]", i / width, i % width)
@@ -191,6 +204,11 @@ pub fn output<'py>(
             if !a.is_c_contiguous() {
                 return Err(PyValueError::new_err("out: expected a C-contiguous array"));
             }
+            if !is_aligned(a) {
+                return Err(PyValueError::new_err(
+                    "out: expected an aligned array (this one starts at an odd byte offset)",
+                ));
+            }
             Ok(a.clone())
         }
     }
@@ -226,12 +244,40 @@ pub fn batched_shape(batch: Option<usize>, item: &[usize]) -> Vec<usize> {
 /// may overlap it (check with [`overlaps`]).
 #[allow(unsafe_code)] // the one place inputs skip borrow tracking; the contract above
 pub unsafe fn plain_vector<'a>(obj: &'a Bound<'_, PyAny>, width: usize) -> Option<&'a [f64]> {
-    let a = obj.cast::<PyArray1<f64>>().ok()?;
-    if a.len() != width || !a.is_c_contiguous() {
-        return None;
+    use numpy::npyffi::{
+        _PyDataType_GET_ITEM_DATA, PyArray_Check, NPY_ARRAY_ALIGNED, NPY_ARRAY_C_CONTIGUOUS,
+        NPY_TYPES,
+    };
+    let ptr = obj.as_ptr();
+    // SAFETY: `ptr` is a live object; once it is known to be an ndarray its fields and its
+    // dtype's fields may be read (the accessors know numpy 1's and 2's layouts). The data
+    // pointer of an aligned, C-contiguous float64 array of shape (width,) holds `width`
+    // f64; the lifetime and aliasing are the caller's (see above).
+    // (Fields read directly: rust-numpy's cast also fetches and compares a dtype object,
+    // ~5 ns per input of a 0.2 µs call.)
+    unsafe {
+        if PyArray_Check(obj.py(), ptr) == 0 {
+            return None;
+        }
+        let a = &*_PyArray_GET_ITEM_DATA(ptr.cast());
+        let wanted = NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED;
+        if a.nd != 1 || *a.dimensions != width as isize || a.flags & wanted != wanted {
+            return None;
+        }
+        let d = &*_PyDataType_GET_ITEM_DATA(a.descr);
+        // float64 in the machine's byte order ('=' native, or '<' / '>' spelled out)
+        let native = if cfg!(target_endian = "little") {
+            b'<'
+        } else {
+            b'>'
+        };
+        if d.type_num != NPY_TYPES::NPY_DOUBLE as i32
+            || !(d.byteorder as u8 == b'=' || d.byteorder as u8 == native)
+        {
+            return None;
+        }
+        Some(std::slice::from_raw_parts(a.data.cast::<f64>(), width))
     }
-    // SAFETY: contiguous float64 of `width` entries; lifetime and aliasing by the caller.
-    unsafe { a.as_slice() }.ok()
 }
 
 /// `obj` as a writeable, C-contiguous float64 array of exactly `shape`; `None` for anything
@@ -243,9 +289,10 @@ pub fn plain_output<'py>(
 ) -> Option<Bound<'py, PyArrayDyn<f64>>> {
     let a = obj.cast::<PyArrayDyn<f64>>().ok()?;
     // SAFETY: reading the flags field of a live array object.
-    let writeable =
-        unsafe { (*_PyArray_GET_ITEM_DATA(a.as_array_ptr())).flags } & NPY_ARRAY_WRITEABLE != 0;
-    (a.shape() == shape && a.is_c_contiguous() && writeable).then(|| a.clone())
+    let flags = unsafe { (*_PyArray_GET_ITEM_DATA(a.as_array_ptr())).flags };
+    let writeable_aligned = flags & (NPY_ARRAY_WRITEABLE | NPY_ARRAY_ALIGNED)
+        == NPY_ARRAY_WRITEABLE | NPY_ARRAY_ALIGNED;
+    (a.shape() == shape && a.is_c_contiguous() && writeable_aligned).then(|| a.clone())
 }
 
 /// Whether two slices share memory.
