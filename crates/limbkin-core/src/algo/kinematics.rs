@@ -42,7 +42,7 @@ pub(crate) fn forward_kinematics_unchecked<T: Real, S: Storage>(
     model: &Model<T, S>,
     kin: &mut KinematicsData<T, S>,
     q: &[T],
-) {
+) -> SE3<T> {
     // sin and cos of a chunk of joints first, then the chunk's products: a call inside
     // the product loop would spill the running pose around it (every vector register is
     // caller-saved) and put that on the joint-to-joint dependency chain (UR5 FK: 117 → 89 ns)
@@ -59,6 +59,7 @@ pub(crate) fn forward_kinematics_unchecked<T: Real, S: Storage>(
             kin.li_m_i[i + 1] = li_m_i;
         }
     }
+    o_m_i
 }
 
 /// Fills `ws.kin.o_m_f` for every frame from the last forward kinematics.
@@ -94,8 +95,15 @@ pub fn frame_placement<T: Real, S: Storage>(
     frame: FrameId,
 ) -> Result<SE3<T>> {
     let f = model.frame(frame)?;
-    forward_kinematics(model, ws, q)?;
-    let pose = ws.kin.o_m_i[f.parent].compose(&f.placement);
+    check_state(model, ws, q)?;
+    let last = forward_kinematics_unchecked(model, &mut ws.kin, q);
+    // the last joint's pose from registers (the tool frame hangs there), not reloaded
+    let parent = if f.parent == model.dof() {
+        last
+    } else {
+        ws.kin.o_m_i[f.parent]
+    };
+    let pose = parent.compose(&f.placement);
     ws.kin.o_m_f[frame.0] = pose;
     Ok(pose)
 }
