@@ -333,7 +333,7 @@ def main() -> int:
             table.append({"robot": name, "algorithm": label, "pinocchio_us": p,
                           "limbkin_us": l, "ratio": ratio})  # fmt: skip
             mark = "✓" if ratio <= 0.5 else "✗"
-            print(f"| {name} | {label} | {p:.3f} | {l:.3f} | {ratio:.2f} | {mark} |")
+            print(f"| {name} | {label} | {p:.4f} | {l:.4f} | {ratio:.3f} | {mark} |")
     print()
     print(
         "Pinocchio's crba and computeMinverse fill the upper triangle only; the timing includes "
