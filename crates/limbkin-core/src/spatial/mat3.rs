@@ -4,7 +4,7 @@
 //! `gemv` loops; for these sizes that is about twice the instructions of the sums written
 //! out (measured on forward kinematics: 95 ns against 75 ns per UR5 call, BENCHMARKS.md
 //! "2026-12-14: the 3×3 products written out"). Every hot product in `spatial` and `algo`
-//! goes through these; on x86-64 the `f64` ones run as SSE2 kernels ([`super::simd`],
+//! goes through these; on x86-64 the `f64` ones run as SSE2 kernels (`spatial/simd.rs`,
 //! the same sums in the same order). Each is the plain definition, `(AB)_rc = Σ_k A_rk B_kc`, summed in
 //! the order `k = 0, 1, 2`, so results equal nalgebra's to rounding.
 
