@@ -16,8 +16,11 @@
 use super::jacobian::column;
 use super::kinematics::forward_kinematics_unchecked;
 use crate::error::{check_state, Result};
+use crate::model::dh_frames::DhLink;
+use crate::model::joint::JointKind;
 use crate::model::Model;
 use crate::spatial::inertia::OriginInertia;
+use crate::spatial::sincos::sin_cos_slice;
 use crate::storage::Storage;
 use crate::workspace::{CrbaData, JacobianData, KinematicsData, Workspace};
 use crate::Real;
@@ -70,6 +73,281 @@ pub fn crba<'w, T: Real, S: Storage>(
     q: &[T],
 ) -> Result<&'w S::Matrix<T>> {
     check_state(model, ws, q)?;
-    crba_unchecked(model, &mut ws.kin, &mut ws.jac, &mut ws.crba, q);
+    if model.joints().iter().all(|j| j.dh.valid) {
+        crba_dh_unchecked(model, &mut ws.crba, q);
+    } else {
+        crba_unchecked(model, &mut ws.kin, &mut ws.jac, &mut ws.crba, q);
+    }
     Ok(&ws.crba.mass_matrix)
+}
+
+/// A composite inertia about a link frame's origin, in its axes, by its ten numbers:
+/// mass `m`, first moment `h = m c` and the symmetric `I_o` (`OriginInertia`, unpacked).
+#[derive(Clone, Copy)]
+struct Composite<T> {
+    m: T,
+    h: [T; 3],
+    /// `[xx, yy, zz, xy, xz, yz]`
+    i: [T; 6],
+}
+
+impl<T: Real> Composite<T> {
+    fn of(o: &OriginInertia<T>) -> Self {
+        let r = &o.rotational;
+        Self {
+            m: o.mass,
+            h: [o.first_moment.x, o.first_moment.y, o.first_moment.z],
+            i: [
+                r[(0, 0)],
+                r[(1, 1)],
+                r[(2, 2)],
+                r[(0, 1)],
+                r[(0, 2)],
+                r[(1, 2)],
+            ],
+        }
+    }
+
+    fn add(&mut self, o: &Self) {
+        self.m += o.m;
+        for k in 0..3 {
+            self.h[k] += o.h[k];
+        }
+        for k in 0..6 {
+            self.i[k] += o.i[k];
+        }
+    }
+
+    /// Expressed in link `k − 1`'s DH frame instead of link `k`'s: through `Tz(d)`,
+    /// `Rz(θ)`, `Tx(a)` and `Rx(α)` in turn (origin shifts by the parallel-axis rule
+    /// `I' = I + m(|t|²E − t tᵀ) + 2(t·h)E − t hᵀ − h tᵀ`, `h' = h + m t`; rotations
+    /// `I' = R I Rᵀ`, `h' = R h` about a coordinate axis).
+    fn up(&mut self, dh: &DhLink<T>, (ct, st): (T, T), d: T) {
+        let two = T::one() + T::one();
+        let m = self.m;
+        let [hx, hy, hz] = self.h;
+        let [xx, yy, zz, xy, xz, yz] = self.i;
+        // Tz(d)
+        let sz = m * d * d + two * d * hz;
+        let (xx, yy, xz, yz, hz) = (xx + sz, yy + sz, xz - d * hx, yz - d * hy, hz + m * d);
+        // Rz(θ)
+        let (c, s) = (ct, st);
+        let (cc, ss, cs) = (c * c, s * s, c * s);
+        let (xx, yy, xy) = (
+            cc * xx - two * cs * xy + ss * yy,
+            ss * xx + two * cs * xy + cc * yy,
+            cs * (xx - yy) + (cc - ss) * xy,
+        );
+        let (xz, yz) = (c * xz - s * yz, s * xz + c * yz);
+        let (hx, hy) = (c * hx - s * hy, s * hx + c * hy);
+        // Tx(a)
+        let a = dh.a;
+        let sx = m * a * a + two * a * hx;
+        let (yy, zz, xy, xz, hx) = (yy + sx, zz + sx, xy - a * hy, xz - a * hz, hx + m * a);
+        // Rx(α)
+        let (c, s) = (dh.cos_alpha, dh.sin_alpha);
+        let (cc, ss, cs) = (c * c, s * s, c * s);
+        let (yy, zz, yz) = (
+            cc * yy - two * cs * yz + ss * zz,
+            ss * yy + two * cs * yz + cc * zz,
+            cs * (yy - zz) + (cc - ss) * yz,
+        );
+        let (xy, xz) = (c * xy - s * xz, s * xy + c * xz);
+        let (hy, hz) = (c * hy - s * hz, s * hy + c * hz);
+        self.h = [hx, hy, hz];
+        self.i = [xx, yy, zz, xy, xz, yz];
+    }
+}
+
+/// A wrench `[f; n]` (moment about the frame origin) carried from link `k`'s DH frame to
+/// link `k − 1`'s: `n += t × f` for the shifts, `(f, n) ← (R f, R n)` for the rotations.
+#[inline(always)]
+fn wrench_up<T: Real>(w: &mut [T; 6], dh: &DhLink<T>, (ct, st): (T, T), d: T) {
+    let [fx, fy, fz, nx, ny, nz] = *w;
+    // Tz(d): t × f = d (−f_y, f_x, 0)
+    let (nx, ny) = (nx - d * fy, ny + d * fx);
+    // Rz(θ)
+    let (fx, fy) = (ct * fx - st * fy, st * fx + ct * fy);
+    let (nx, ny) = (ct * nx - st * ny, st * nx + ct * ny);
+    // Tx(a): t × f = a (0, −f_z, f_y)
+    let a = dh.a;
+    let (ny, nz) = (ny - a * fz, nz + a * fy);
+    // Rx(α)
+    let (c, s) = (dh.cos_alpha, dh.sin_alpha);
+    let (fy, fz) = (c * fy - s * fz, s * fy + c * fz);
+    let (ny, nz) = (c * ny - s * nz, s * ny + c * nz);
+    *w = [fx, fy, fz, nx, ny, nz];
+}
+
+/// `S_kᵀ w`: the moment about `z` (revolute) or the force along `z` (prismatic).
+#[inline(always)]
+fn project<T: Real>(kind: JointKind, w: &[T; 6]) -> T {
+    match kind {
+        JointKind::Revolute => w[5],
+        JointKind::Prismatic => w[2],
+    }
+}
+
+/// The CRBA in the links' DH frames (`model::dh_frames`), Featherstone 2008, Table 6.2 in
+/// body coordinates: for `k = n..1`, `F = Ic_k S_k`, `M_kk = S_kᵀ F`, then `F` carried to
+/// each ancestor `j`, `M_jk = S_jᵀ F`; `Ic_{k-1} = I_{k-1} + X_k* Ic_k X_kᵀ`. Every
+/// transform is two coordinate-axis rotations and two axis shifts; no pose in base axes is
+/// formed. Fills `ws.mass_matrix` only.
+pub(crate) fn crba_dh_unchecked<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &mut CrbaData<T, S>,
+    q: &[T],
+) {
+    use crate::storage::VectorBuf;
+    let joints = model.joints();
+    let n = joints.len();
+    {
+        let (cos, sin, dd) = (
+            ws.dh_cos.as_mut_slice(),
+            ws.dh_sin.as_mut_slice(),
+            ws.dh_d.as_mut_slice(),
+        );
+        const CHUNK: usize = 8;
+        for start in (0..n).step_by(CHUNK) {
+            let len = CHUNK.min(n - start);
+            let mut theta = [T::zero(); CHUNK];
+            for l in 0..len {
+                let (j, ql) = (&joints[start + l], q[start + l]);
+                (theta[l], dd[start + l]) = match j.kind {
+                    JointKind::Revolute => (j.dh.theta0 + ql, j.dh.d0),
+                    JointKind::Prismatic => (j.dh.theta0, j.dh.d0 + ql),
+                };
+            }
+            let (mut s, mut c) = ([T::zero(); CHUNK], [T::zero(); CHUNK]);
+            sin_cos_slice(&theta[..len], &mut s, &mut c);
+            sin[start..start + len].copy_from_slice(&s[..len]);
+            cos[start..start + len].copy_from_slice(&c[..len]);
+        }
+    }
+    let (cos, sin, dd) = (
+        ws.dh_cos.as_slice(),
+        ws.dh_sin.as_slice(),
+        ws.dh_d.as_slice(),
+    );
+    let m = &mut ws.mass_matrix;
+    let mut ic = Composite::of(&joints[n - 1].dh.body);
+    for k in (0..n).rev() {
+        let joint = &joints[k];
+        // F = Ic S_k
+        let [hx, hy, _] = ic.h;
+        let mut w = match joint.kind {
+            JointKind::Revolute => [-hy, hx, T::zero(), ic.i[4], ic.i[5], ic.i[2]],
+            JointKind::Prismatic => [T::zero(), T::zero(), ic.m, hy, -hx, T::zero()],
+        };
+        m[(k, k)] = project(joint.kind, &w) + joint.armature;
+        for j in (0..k).rev() {
+            wrench_up(
+                &mut w,
+                &joints[j + 1].dh,
+                (cos[j + 1], sin[j + 1]),
+                dd[j + 1],
+            );
+            let mjk = project(joints[j].kind, &w);
+            m[(j, k)] = mjk;
+            m[(k, j)] = mjk;
+        }
+        if k > 0 {
+            ic.up(&joint.dh, (cos[k], sin[k]), dd[k]);
+            ic.add(&Composite::of(&joints[k - 1].dh.body));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+    use crate::spatial::{inertia::Inertia, rotation::rpy_to_matrix, se3::SE3};
+    use crate::ChainBuilder;
+    use nalgebra::{Matrix3, Vector3};
+
+    /// A random chain: revolute and prismatic joints, coordinate and general axes, random
+    /// placements, some pairs of axes parallel or intersecting.
+    fn chain(rng: &mut SplitMix64, n: usize) -> Model<f64> {
+        let mut u = |lo: f64, hi: f64| rng.uniform(lo, hi);
+        let mut b = ChainBuilder::<f64>::new().name("random");
+        for i in 0..n {
+            let kind = if u(0.0, 1.0) < 0.8 {
+                JointKind::Revolute
+            } else {
+                JointKind::Prismatic
+            };
+            let axis = match (u(0.0, 4.0)) as u32 {
+                0 => Vector3::x(),
+                1 => -Vector3::y(),
+                2 => Vector3::z(),
+                _ => Vector3::new(u(-1.0, 1.0), u(-1.0, 1.0), u(0.1, 1.0)),
+            };
+            let rotation = match (u(0.0, 3.0)) as u32 {
+                0 => Matrix3::identity(), // axes parallel to the previous one's
+                _ => rpy_to_matrix(u(-3.0, 3.0), u(-1.5, 1.5), u(-3.0, 3.0)),
+            };
+            let offset = if u(0.0, 1.0) < 0.2 {
+                Vector3::zeros() // intersecting axes
+            } else {
+                Vector3::new(u(-0.3, 0.3), u(-0.3, 0.3), u(-0.3, 0.3))
+            };
+            b = b.joint(
+                &alloc::format!("j{i}"),
+                kind,
+                SE3::new(rotation, offset),
+                axis,
+            );
+            let c = Vector3::new(u(-0.2, 0.2), u(-0.2, 0.2), u(-0.2, 0.2));
+            let d = Matrix3::from_diagonal(&Vector3::new(u(0.01, 0.1), u(0.01, 0.1), u(0.01, 0.1)));
+            let r = rpy_to_matrix(u(-3.0, 3.0), u(-1.5, 1.5), u(-3.0, 3.0));
+            b = b.body(
+                &alloc::format!("l{i}"),
+                Inertia::new(u(0.5, 3.0), c, r * d * r.transpose()),
+            );
+        }
+        b.build().expect("a valid chain")
+    }
+
+    /// The DH-frame CRBA against the base-axes CRBA (an independent formulation: poses in
+    /// base axes, composite inertias at the base origin, `M_ij = J_jᵀ Ic_i J_i`).
+    #[test]
+    fn dh_frames_give_the_mass_matrix_of_the_base_axes_algorithm() {
+        let mut rng = SplitMix64::new(7);
+        let mut models: alloc::vec::Vec<Model<f64>> = crate::robots::CATALOGUE
+            .iter()
+            .filter_map(|e| crate::robots::by_name::<f64, crate::Heap>(e.name, &[]))
+            .map(|m| m.expect("a built-in model"))
+            .collect();
+        let built_in = models.len();
+        for k in 0..300 {
+            models.push(chain(&mut rng, 1 + k % 9));
+        }
+        let mut with_dh = 0;
+        for (index, model) in models.iter().enumerate() {
+            let mut ws = Workspace::new(model);
+            let dh = model.joints().iter().all(|j| j.dh.valid);
+            with_dh += usize::from(dh);
+            assert!(dh || index >= built_in, "{}: no DH frames", model.name());
+            for _ in 0..5 {
+                let q: alloc::vec::Vec<f64> =
+                    (0..model.dof()).map(|_| rng.uniform(-3.0, 3.0)).collect();
+                let fast = crba(model, &mut ws, &q).unwrap().clone();
+                crba_unchecked(model, &mut ws.kin, &mut ws.jac, &mut ws.crba, &q);
+                let reference = &ws.crba.mass_matrix;
+                let err = (&fast - reference).amax() / (1.0 + reference.amax());
+                assert!(
+                    err <= 1e-12,
+                    "{} ({} joints): {err:e}",
+                    model.name(),
+                    model.dof()
+                );
+            }
+        }
+        assert!(
+            with_dh >= models.len() * 9 / 10,
+            "{with_dh} of {} with DH frames",
+            models.len()
+        );
+    }
 }

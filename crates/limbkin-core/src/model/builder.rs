@@ -346,6 +346,7 @@ impl<T: Real, S: Storage> ChainBuilder<T, S> {
             validate::strict(&diagnostics)?;
         }
         validate::gravity(&self.gravity)?;
+        crate::model::dh_frames::assign(&mut self.joints);
         Ok(Model {
             name: self.name,
             base_name: self.base_name,

@@ -64,6 +64,9 @@ pub struct Joint<T: Real> {
     pub(crate) axis_kind: AxisKind,
     /// `±1`: the sign of the coordinate axis for the fast paths.
     pub(crate) axis_sign: T,
+    /// The link's DH frame for the CRBA (made with the model; see `model::dh_frames`).
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub(crate) dh: crate::model::dh_frames::DhLink<T>,
 }
 
 impl<T: Real> Joint<T> {
@@ -98,6 +101,7 @@ impl<T: Real> Joint<T> {
             rest_position: T::zero(),
             axis_kind,
             axis_sign,
+            dh: Default::default(),
         }
     }
 

@@ -1,6 +1,7 @@
 //! The immutable description of a serial chain.
 
 pub mod builder;
+pub(crate) mod dh_frames;
 pub mod diagnostics;
 pub mod frame;
 pub mod joint;
@@ -236,6 +237,7 @@ impl<T: Real, S: Storage> Model<T, S> {
             validate::stored_inertia(&j.name, &j.inertia)?;
             j.classify_axis();
         }
+        dh_frames::assign(&mut self.joints);
         if self.gravity.iter().any(|g| !g.is_finite()) {
             return crate::error::invalid(Subject::Chain, Problem::NonFiniteGravity);
         }
@@ -328,6 +330,7 @@ impl<T: Real, S: Storage> Model<T, S> {
                 kind: f.kind,
             });
         }
+        dh_frames::assign(&mut joints);
         Model {
             name: self.name.clone(),
             base_name: self.base_name.clone(),
