@@ -82,6 +82,8 @@ pub trait MatrixBuf<T: Real>:
     fn view_mut(&mut self) -> DMatrixViewMut<'_, T>;
     /// The column-major data and its leading dimension (column stride).
     fn raw(&self) -> (&[T], usize);
+    /// [`raw`](Self::raw), writable (entry `(r, c)` at `c · stride + r`).
+    fn raw_mut(&mut self) -> (&mut [T], usize);
 }
 
 /// A `6 × dof` matrix (`Matrix6xX` on the heap): Jacobians, motion subspaces in base axes.
@@ -269,6 +271,9 @@ impl<T: Real, const N: usize> MatrixBuf<T> for FixedMatrix<T, N> {
     fn raw(&self) -> (&[T], usize) {
         (self.data.as_slice(), N)
     }
+    fn raw_mut(&mut self) -> (&mut [T], usize) {
+        (self.data.as_mut_slice(), N)
+    }
 }
 
 /// A `6 × n` matrix (`n ≤ N`) in an inline `6 × N` array.
@@ -409,6 +414,10 @@ mod heap {
         }
         fn raw(&self) -> (&[T], usize) {
             (nalgebra::Matrix::as_slice(self), self.nrows())
+        }
+        fn raw_mut(&mut self) -> (&mut [T], usize) {
+            let rows = self.nrows();
+            (nalgebra::Matrix::as_mut_slice(self), rows)
         }
     }
 

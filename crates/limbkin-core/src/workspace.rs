@@ -91,6 +91,8 @@ pub struct CrbaData<T: Real, S: Storage> {
     pub dh_sin: S::Vector<T>,
     /// See `dh_cos`.
     pub dh_d: S::Vector<T>,
+    /// The columns `Ic_k S_k`, carried from link to link (the CRBA in DH frames).
+    pub dh_wrench: S::Jacobian<T>,
 }
 
 /// Articulated-body algorithm (also the articulated step of `M⁻¹`).
@@ -218,6 +220,7 @@ impl<T: Real, S: Storage> Workspace<T, S> {
                 dh_cos: vector(n),
                 dh_sin: vector(n),
                 dh_d: vector(n),
+                dh_wrench: jacobian(n),
             },
             aba: AbaData {
                 c: list(b, Motion::zero()),
@@ -280,13 +283,13 @@ pub fn workspace_bytes<T: Real, S: Storage>(model: &Model<T, S>) -> usize {
         let (n, b, f) = (model.dof(), model.dof() + 1, model.frames().len());
         // per body: 2 poses, 4 motions (v, a, ov, c), 5 forces (f, f_ext ×2, pA, U)
         // and an articulated inertia; per frame: a pose;
-        // 16 joint vectors, 3 n × n matrices, 7 6 × n matrices
+        // 16 joint vectors, 3 n × n matrices, 8 6 × n matrices
         b * (2 * size_of::<SE3<T>>()
             + 4 * size_of::<Motion<T>>()
             + 5 * size_of::<Force<T>>()
             + size_of::<Matrix6<T>>())
             + f * size_of::<SE3<T>>()
-            + size_of::<T>() * (16 * n + 3 * n * n + 7 * 6 * n)
+            + size_of::<T>() * (16 * n + 3 * n * n + 8 * 6 * n)
     } else {
         0
     };

@@ -123,38 +123,37 @@ impl<T: Real> Composite<T> {
     /// `I' = I + m(|t|²E − t tᵀ) + 2(t·h)E − t hᵀ − h tᵀ`, `h' = h + m t`; rotations
     /// `I' = R I Rᵀ`, `h' = R h` about a coordinate axis).
     fn up(&mut self, dh: &DhLink<T>, (ct, st): (T, T), d: T) {
+        // A shift along an axis and a rotation about the same axis commute, so each pair
+        // is applied as one step: the rotation of the old values, plus the shift terms
+        // (Tz's uses h_z, which Rz leaves alone; Tx's uses h_x, which Rx leaves alone).
         let two = T::one() + T::one();
         let m = self.m;
         let [hx, hy, hz] = self.h;
         let [xx, yy, zz, xy, xz, yz] = self.i;
-        // Tz(d)
-        let sz = m * d * d + two * d * hz;
-        let (xx, yy, xz, yz, hz) = (xx + sz, yy + sz, xz - d * hx, yz - d * hy, hz + m * d);
-        // Rz(θ)
+        // Rz(θ) · Tz(d)
         let (c, s) = (ct, st);
         let (cc, ss, cs) = (c * c, s * s, c * s);
+        let sz = m * d * d + two * d * hz;
+        let (hx, hy) = (c * hx - s * hy, s * hx + c * hy);
         let (xx, yy, xy) = (
-            cc * xx - two * cs * xy + ss * yy,
-            ss * xx + two * cs * xy + cc * yy,
+            cc * xx - two * cs * xy + ss * yy + sz,
+            ss * xx + two * cs * xy + cc * yy + sz,
             cs * (xx - yy) + (cc - ss) * xy,
         );
-        let (xz, yz) = (c * xz - s * yz, s * xz + c * yz);
-        let (hx, hy) = (c * hx - s * hy, s * hx + c * hy);
-        // Tx(a)
-        let a = dh.a;
-        let sx = m * a * a + two * a * hx;
-        let (yy, zz, xy, xz, hx) = (yy + sx, zz + sx, xy - a * hy, xz - a * hz, hx + m * a);
-        // Rx(α)
-        let (c, s) = (dh.cos_alpha, dh.sin_alpha);
+        let (xz, yz) = (c * xz - s * yz - d * hx, s * xz + c * yz - d * hy);
+        let hz = hz + m * d;
+        // Rx(α) · Tx(a)
+        let (a, c, s) = (dh.a, dh.cos_alpha, dh.sin_alpha);
         let (cc, ss, cs) = (c * c, s * s, c * s);
+        let sx = m * a * a + two * a * hx;
+        let (hy, hz) = (c * hy - s * hz, s * hy + c * hz);
         let (yy, zz, yz) = (
-            cc * yy - two * cs * yz + ss * zz,
-            ss * yy + two * cs * yz + cc * zz,
+            cc * yy - two * cs * yz + ss * zz + sx,
+            ss * yy + two * cs * yz + cc * zz + sx,
             cs * (yy - zz) + (cc - ss) * yz,
         );
-        let (xy, xz) = (c * xy - s * xz, s * xy + c * xz);
-        let (hy, hz) = (c * hy - s * hz, s * hy + c * hz);
-        self.h = [hx, hy, hz];
+        let (xy, xz) = (c * xy - s * xz - a * hy, s * xy + c * xz - a * hz);
+        self.h = [hx + m * a, hy, hz];
         self.i = [xx, yy, zz, xy, xz, yz];
     }
 }
@@ -198,7 +197,7 @@ pub(crate) fn crba_dh_unchecked<T: Real, S: Storage>(
     ws: &mut CrbaData<T, S>,
     q: &[T],
 ) {
-    use crate::storage::VectorBuf;
+    use crate::storage::{JacobianBuf, VectorBuf};
     let joints = model.joints();
     let n = joints.len();
     {
@@ -229,31 +228,40 @@ pub(crate) fn crba_dh_unchecked<T: Real, S: Storage>(
         ws.dh_sin.as_slice(),
         ws.dh_d.as_slice(),
     );
-    let m = &mut ws.mass_matrix;
+    use crate::storage::MatrixBuf;
+    let wrenches = ws.dh_wrench.as_mut_slice();
+    // M through its storage: entry (r, c) at c · ld + r (one slice check per write)
+    let (m, ld) = ws.mass_matrix.raw_mut();
+    // the composite chain: F_k = Ic_k S_k and M_kk, for k = n..1 (the serial part)
     let mut ic = Composite::of(&joints[n - 1].dh.body);
     for k in (0..n).rev() {
         let joint = &joints[k];
-        // F = Ic S_k
         let [hx, hy, _] = ic.h;
-        let mut w = match joint.kind {
+        let w = match joint.kind {
             JointKind::Revolute => [-hy, hx, T::zero(), ic.i[4], ic.i[5], ic.i[2]],
             JointKind::Prismatic => [T::zero(), T::zero(), ic.m, hy, -hx, T::zero()],
         };
-        m[(k, k)] = project(joint.kind, &w) + joint.armature;
-        for j in (0..k).rev() {
-            wrench_up(
-                &mut w,
-                &joints[j + 1].dh,
-                (cos[j + 1], sin[j + 1]),
-                dd[j + 1],
-            );
-            let mjk = project(joints[j].kind, &w);
-            m[(j, k)] = mjk;
-            m[(k, j)] = mjk;
-        }
+        m[k * ld + k] = project(joint.kind, &w) + joint.armature;
+        wrenches[6 * k..6 * k + 6].copy_from_slice(&w);
         if k > 0 {
             ic.up(&joint.dh, (cos[k], sin[k]), dd[k]);
             ic.add(&Composite::of(&joints[k - 1].dh.body));
+        }
+    }
+    // the columns carried one link down at a time, all columns of a level through the same
+    // transform (independent of each other): M_jc = S_jᵀ F_c in link j's frame (kept by
+    // column; by component, six rows of n, it was 7 % slower)
+    for j in (0..n.saturating_sub(1)).rev() {
+        let (dh, ct, st, d) = (&joints[j + 1].dh, cos[j + 1], sin[j + 1], dd[j + 1]);
+        let kind = joints[j].kind;
+        for c in j + 1..n {
+            let w: &mut [T; 6] = (&mut wrenches[6 * c..6 * c + 6])
+                .try_into()
+                .expect("six entries");
+            wrench_up(w, dh, (ct, st), d);
+            let mjc = project(kind, w);
+            m[c * ld + j] = mjc;
+            m[j * ld + c] = mjc;
         }
     }
 }
