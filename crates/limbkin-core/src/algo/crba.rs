@@ -12,6 +12,17 @@
 //! ```
 //! (`M_ij = J_jᵀ Ic_i J_i` for `j ≤ i`: `Ic_i` holds every body that joint `i` moves.)
 //! Both triangles are filled, so `M` is exactly symmetric.
+//!
+//! [`crba`] itself runs the same recursion in body coordinates, in the links' modified-DH
+//! frames that the model finds when it is built (`model::dh_frames`; M does not depend on
+//! the frames bodies are described in):
+//! ```text
+//! Ic = I_n
+//! for k = n..1:  F_k = Ic S_k;  M_kk = S_kᵀ F_k (+ armature_k)
+//!                Ic = I_{k-1} + X_k* Ic X_kᵀ      (X_k = Rx(α) Tx(a) Rz(θ) Tz(d): four axis steps)
+//! for j = n-1..1, for c > j:  F_c ← X_{j+1}* F_c;  M_jc = M_cj = S_jᵀ F_c
+//! ```
+//! A model whose frames fail their check (nearly parallel axes) uses the recursion above.
 
 use super::jacobian::column;
 use super::kinematics::forward_kinematics_unchecked;
@@ -53,8 +64,8 @@ pub(crate) fn crba_unchecked<T: Real, S: Storage>(
 }
 
 /// The mass matrix `M(q)` (full and symmetric), so that the kinetic energy is `½ q̇ᵀ M q̇`.
-/// Writes `ws.crba.mass_matrix` (and the WORLD joint Jacobian `ws.jac.world_jacobian`) and
-/// returns it.
+/// Writes `ws.crba.mass_matrix` and returns it (with the model's DH frames, the usual case,
+/// it forms no pose: `ws.kin` and the Jacobians are left as they were).
 ///
 /// # Example: a point mass m at distance l from a revolute axis has M = m l²
 /// ```
