@@ -135,38 +135,50 @@ impl<T: Real> Composite<T> {
     /// `I' = R I Rᵀ`, `h' = R h` about a coordinate axis).
     fn up(&mut self, dh: &DhLink<T>, (ct, st): (T, T), d: T) {
         // A shift along an axis and a rotation about the same axis commute, so each pair
-        // is applied as one step: the rotation of the old values, plus the shift terms
-        // (Tz's uses h_z, which Rz leaves alone; Tx's uses h_x, which Rx leaves alone).
-        let two = T::one() + T::one();
+        // is one step about that axis: Rz(θ) · Tz(d) (in-plane axes x, y), then
+        // Rx(α) · Tx(a) (in-plane axes y, z)
         let m = self.m;
         let [hx, hy, hz] = self.h;
         let [xx, yy, zz, xy, xz, yz] = self.i;
-        // Rz(θ) · Tz(d)
-        let (c, s) = (ct, st);
-        let (cc, ss, cs) = (c * c, s * s, c * s);
-        let sz = m * d * d + two * d * hz;
-        let (hx, hy) = (c * hx - s * hy, s * hx + c * hy);
-        let (xx, yy, xy) = (
-            cc * xx - two * cs * xy + ss * yy + sz,
-            ss * xx + two * cs * xy + cc * yy + sz,
-            cs * (xx - yy) + (cc - ss) * xy,
+        let ([xx, yy, xy], [xz, yz], [hx, hy, hz]) =
+            axis_step(m, [xx, yy, xy], [xz, yz], [hx, hy, hz], (ct, st), d);
+        let ([yy, zz, yz], [xy, xz], [hy, hz, hx]) = axis_step(
+            m,
+            [yy, zz, yz],
+            [xy, xz],
+            [hy, hz, hx],
+            (dh.cos_alpha, dh.sin_alpha),
+            dh.a,
         );
-        let (xz, yz) = (c * xz - s * yz - d * hx, s * xz + c * yz - d * hy);
-        let hz = hz + m * d;
-        // Rx(α) · Tx(a)
-        let (a, c, s) = (dh.a, dh.cos_alpha, dh.sin_alpha);
-        let (cc, ss, cs) = (c * c, s * s, c * s);
-        let sx = m * a * a + two * a * hx;
-        let (hy, hz) = (c * hy - s * hz, s * hy + c * hz);
-        let (yy, zz, yz) = (
-            cc * yy - two * cs * yz + ss * zz + sx,
-            ss * yy + two * cs * yz + cc * zz + sx,
-            cs * (yy - zz) + (cc - ss) * yz,
-        );
-        let (xy, xz) = (c * xy - s * xz - a * hy, s * xy + c * xz - a * hz);
-        self.h = [hx + m * a, hy, hz];
+        self.h = [hx, hy, hz];
         self.i = [xx, yy, zz, xy, xz, yz];
     }
+}
+
+/// One step of a composite inertia about a coordinate axis `w` with in-plane axes `u`, `v`:
+/// the rotation by `(c, s)` about `w`, then the shift `t` along `w` (they commute). Takes
+/// and returns the in-plane block `[uu, vv, uv]`, the column `[uw, vw]` and `[h_u, h_v, h_w]`.
+#[inline(always)]
+fn axis_step<T: Real>(
+    m: T,
+    [uu, vv, uv]: [T; 3],
+    [uw, vw]: [T; 2],
+    [hu, hv, hw]: [T; 3],
+    (c, s): (T, T),
+    t: T,
+) -> ([T; 3], [T; 2], [T; 3]) {
+    let two = T::one() + T::one();
+    let (cc, ss, cs) = (c * c, s * s, c * s);
+    // the shift's I += m t² + 2 t h_w on the in-plane diagonal (h_w: the rotation keeps it)
+    let shift = m * t * t + two * t * hw;
+    let (hu, hv) = (c * hu - s * hv, s * hu + c * hv);
+    let block = [
+        cc * uu - two * cs * uv + ss * vv + shift,
+        ss * uu + two * cs * uv + cc * vv + shift,
+        cs * (uu - vv) + (cc - ss) * uv,
+    ];
+    let column = [c * uw - s * vw - t * hu, s * uw + c * vw - t * hv];
+    (block, column, [hu, hv, hw + m * t])
 }
 
 /// A wrench `[f; n]` (moment about the frame origin) carried from link `k`'s DH frame to
