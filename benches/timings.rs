@@ -1,7 +1,7 @@
 //! limbkin's side of the Rust-vs-C++ comparison (`benches/cpp/compare.py`, `make bench-cpp`):
 //!
 //! ```text
-//! cargo run --release -p limbkin-benches --bin timings -- URDF TIP [BASE] [--states N] [--check K]
+//! cargo run --release -p limbkin-benches --bin timings -- URDF TIP [BASE] [--states N] [--check K] [--serve]
 //! ```
 //!
 //! The protocol of `benches/cpp/timings.cpp`: the chain BASE (default: the URDF root) → TIP,
@@ -10,6 +10,10 @@
 //! the C++ program times — then each algorithm once over all states, printing one line
 //! `NAME MICROSECONDS` (mean per call). `--check K` prints every algorithm's output on the
 //! first K states at full precision instead (`check K NAME x0 x1 …`, matrices column-major).
+//! `--serve` reads commands `NAME K0 COUNT` from stdin and answers each with one line, the
+//! mean microseconds per call of NAME over COUNT states from K0 (modulo N), after 16 untimed
+//! calls: `compare.py` drives both programs in alternating bursts, so that both see the same
+//! machine (a shared VM's speed drifts by 2× over tenths of a second).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -51,22 +55,22 @@ fn print_check<'a>(k: usize, name: &str, values: impl IntoIterator<Item = &'a f6
     println!("{line}");
 }
 
-/// Runs `run` over every state once (after a warm-up) and prints its mean time per call.
-fn bench(name: &str, n_states: usize, mut run: impl FnMut(usize)) {
-    for k in 0..n_states.min(1000) {
-        run(k);
+/// The mean time per call in µs of `run` over `count` states from `k0` (modulo `n_states`),
+/// after 16 untimed calls.
+fn time_burst(n_states: usize, k0: usize, count: usize, mut run: impl FnMut(usize)) -> f64 {
+    for k in 0..16 {
+        run((k0 + k) % n_states);
     }
     let t0 = Instant::now();
-    for k in 0..n_states {
-        run(k);
+    for k in 0..count {
+        run((k0 + k) % n_states);
     }
-    let us = t0.elapsed().as_secs_f64() * 1e6 / n_states as f64;
-    println!("{name} {us:.4}");
+    t0.elapsed().as_secs_f64() * 1e6 / count as f64
 }
 
 fn main() {
     let mut pos: Vec<String> = Vec::new();
-    let (mut n_states, mut n_check) = (100_000usize, 0usize);
+    let (mut n_states, mut n_check, mut serve) = (100_000usize, 0usize, false);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -81,12 +85,13 @@ fn main() {
                     n_check = v;
                 }
             }
+            "--serve" => serve = true,
             s if s.starts_with("--") => die(&format!("unknown option {s}")),
             _ => pos.push(a),
         }
     }
     if !(2..=3).contains(&pos.len()) {
-        eprintln!("usage: timings URDF TIP [BASE] [--states N] [--check K]");
+        eprintln!("usage: timings URDF TIP [BASE] [--states N] [--check K] [--serve]");
         std::process::exit(2);
     }
     if n_states == 0 {
@@ -151,48 +156,87 @@ fn main() {
         return;
     }
 
-    let ns = n_states;
-    bench("fk", ns, |k| {
-        let m = kinematics::frame_placement(&model, &mut ws, black_box(st(&qs, n, k)), tip);
-        black_box(m.ok());
-    });
-    bench("jacobian", ns, |k| {
-        let j = jacobian::frame_jacobian(&model, &mut ws, black_box(st(&qs, n, k)), tip, lwa);
-        black_box(j.ok());
-    });
-    bench("jacobian_dot", ns, |k| {
-        let (q, v) = (black_box(st(&qs, n, k)), black_box(st(&vs, n, k)));
-        let jd = jacobian::frame_jacobian_time_variation(&model, &mut ws, q, v, tip, lwa);
-        black_box(jd.ok());
-    });
-    bench("rnea", ns, |k| {
-        let (q, v, a) = (
-            black_box(st(&qs, n, k)),
-            black_box(st(&vs, n, k)),
-            black_box(st(&as_, n, k)),
-        );
-        black_box(rnea::rnea(&model, &mut ws, q, v, a, &[]).ok());
-    });
-    bench("gravity", ns, |k| {
-        black_box(rnea::gravity_torques(&model, &mut ws, black_box(st(&qs, n, k))).ok());
-    });
-    bench("crba", ns, |k| {
-        black_box(crba::crba(&model, &mut ws, black_box(st(&qs, n, k))).ok());
-    });
-    // the third random vector serves as tau
-    bench("aba", ns, |k| {
-        let (q, v, t) = (
-            black_box(st(&qs, n, k)),
-            black_box(st(&vs, n, k)),
-            black_box(st(&as_, n, k)),
-        );
-        black_box(aba::aba(&model, &mut ws, q, v, t, &[]).ok());
-    });
-    bench("minv", ns, |k| {
-        black_box(aba::minv(&model, &mut ws, black_box(st(&qs, n, k))).ok());
-    });
-    bench("coriolis", ns, |k| {
-        let (q, v) = (black_box(st(&qs, n, k)), black_box(st(&vs, n, k)));
-        black_box(coriolis::coriolis_matrix(&model, &mut ws, q, v).ok());
-    });
+    // each algorithm by name, as in timings.cpp: the mean µs per call over `count` states
+    // from `k0` (one loop instantiated per algorithm: no indirect call); None if unknown
+    let mut dispatch = |name: &str, k0: usize, count: usize| -> Option<f64> {
+        let (ws, model, ns) = (&mut ws, &model, n_states);
+        let (qs, vs, as_) = (&qs, &vs, &as_);
+        let q = |k| black_box(st(qs, n, k));
+        let v = |k| black_box(st(vs, n, k));
+        let a = |k| black_box(st(as_, n, k));
+        Some(match name {
+            "fk" => time_burst(ns, k0, count, |k| {
+                black_box(kinematics::frame_placement(model, ws, q(k), tip).ok());
+            }),
+            "jacobian" => time_burst(ns, k0, count, |k| {
+                black_box(jacobian::frame_jacobian(model, ws, q(k), tip, lwa).ok());
+            }),
+            "jacobian_dot" => time_burst(ns, k0, count, |k| {
+                let jd = jacobian::frame_jacobian_time_variation(model, ws, q(k), v(k), tip, lwa);
+                black_box(jd.ok());
+            }),
+            "rnea" => time_burst(ns, k0, count, |k| {
+                black_box(rnea::rnea(model, ws, q(k), v(k), a(k), &[]).ok());
+            }),
+            "gravity" => time_burst(ns, k0, count, |k| {
+                black_box(rnea::gravity_torques(model, ws, q(k)).ok());
+            }),
+            "crba" => time_burst(ns, k0, count, |k| {
+                black_box(crba::crba(model, ws, q(k)).ok());
+            }),
+            // the third random vector serves as tau
+            "aba" => time_burst(ns, k0, count, |k| {
+                black_box(aba::aba(model, ws, q(k), v(k), a(k), &[]).ok());
+            }),
+            "minv" => time_burst(ns, k0, count, |k| {
+                black_box(aba::minv(model, ws, q(k)).ok());
+            }),
+            "coriolis" => time_burst(ns, k0, count, |k| {
+                black_box(coriolis::coriolis_matrix(model, ws, q(k), v(k)).ok());
+            }),
+            _ => return None,
+        })
+    };
+
+    if serve {
+        use std::io::{BufRead, Write};
+        let mut out = std::io::stdout().lock();
+        for line in std::io::stdin().lock().lines() {
+            let line = line.unwrap_or_else(|e| die(&format!("stdin: {e}")));
+            let parts: Vec<&str> = line.split_whitespace().collect();
+            let us = match parts.as_slice() {
+                [name, k0, count] => match (k0.parse::<usize>(), count.parse::<usize>()) {
+                    (Ok(k0), Ok(count)) if count > 0 => dispatch(name, k0, count),
+                    _ => None,
+                },
+                _ => None,
+            };
+            let reply = match us {
+                Some(us) => writeln!(out, "{us:.6}"),
+                None => writeln!(out, "error {line}"),
+            };
+            if reply.and_then(|_| out.flush()).is_err() {
+                return;
+            }
+        }
+        return;
+    }
+
+    // each algorithm once over all states, after a warm-up of 1,000
+    let names = [
+        "fk",
+        "jacobian",
+        "jacobian_dot",
+        "rnea",
+        "gravity",
+        "crba",
+        "aba",
+        "minv",
+        "coriolis",
+    ];
+    for name in names {
+        dispatch(name, 0, n_states.min(1000));
+        let us = dispatch(name, 0, n_states).expect("a known algorithm");
+        println!("{name} {us:.4}");
+    }
 }

@@ -5,11 +5,17 @@ Builds benches/cpp/timings.cpp against the headers and shared libraries that `pi
 ships (its `cmeel.prefix`; Eigen and the URDF headers from `pip install cmeel-eigen
 cmeel-urdfdom-headers`, or Debian's libeigen3-dev / liburdfdom-headers-dev), builds the Rust
 twin (`cargo build --release -p limbkin-benches --bin timings`), checks once that both compute
-the same thing on the same states (every algorithm, 1e-9), then runs both on each robot in
-alternating rounds and prints one Markdown table of the medians with the ratio
-limbkin / Pinocchio (target <= 0.5).
+the same thing on the same states (every algorithm, 1e-9), then runs both side by side on
+each robot and prints one Markdown table with the ratio limbkin / Pinocchio (target <= 0.5).
 
-    .venv/bin/python benches/cpp/compare.py [--rounds 5] [--states 100000] [--json PATH]
+Both programs stay loaded (`--serve`) and time each algorithm in alternating bursts of
+1,000 states (limbkin, Pinocchio, Pinocchio, limbkin, ...), 5 passes over the 100,000
+states: a shared VM's speed drifts by 2x over tenths of a second, and a whole-program run
+of each side seconds apart lets that drift into the ratio. The ratio printed is the median
+of the two bursts' ratios over all pairs, with its middle half.
+
+    .venv/bin/python benches/cpp/compare.py [--rounds 5] [--states 100000] [--burst 1000]
+        [--json PATH]
 
 Both programs are release builds for generic x86-64 (no -march=native: the prebuilt
 Pinocchio libraries use Eigen's 16-byte alignment and crash with AVX code built here).
@@ -202,12 +208,40 @@ def run(binary: Path, args: list[str]) -> str:
     return subprocess.run([str(binary), *args], check=True, capture_output=True, text=True).stdout
 
 
-def parse_times(out: str) -> dict[str, float]:
-    times = {}
-    for line in out.splitlines():
-        name, us = line.split()
-        times[name] = float(us)
-    return times
+class Server:
+    """One timing program in `--serve` mode: `time(NAME, K0, COUNT)` is its mean µs per call
+    of NAME over COUNT states from K0. Both programs run on the same CPU (`cpu`): when each
+    burst wakes the other program on another vCPU, the vCPUs idle between bursts and the
+    bursts' times scatter over ±30 % (seen here); on one CPU the middle half of the ratios
+    is a few per cent wide."""
+
+    def __init__(self, binary: Path, args: list[str], cpu: int | None) -> None:
+        def pin() -> None:
+            if cpu is not None:
+                os.sched_setaffinity(0, {cpu})
+
+        self.proc = subprocess.Popen(
+            [str(binary), *args],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+            preexec_fn=pin,
+        )
+
+    def time(self, name: str, k0: int, count: int) -> float:
+        assert self.proc.stdin is not None and self.proc.stdout is not None
+        self.proc.stdin.write(f"{name} {k0} {count}\n")
+        self.proc.stdin.flush()
+        reply = self.proc.stdout.readline()
+        try:
+            return float(reply)
+        except ValueError:
+            raise RuntimeError(f"{self.proc.args[0]}: {name} {k0} {count}: {reply!r}") from None
+
+    def close(self) -> None:
+        if self.proc.stdin:
+            self.proc.stdin.close()
+        self.proc.wait(timeout=30)
 
 
 def parse_check(out: str) -> dict[tuple[int, str], list[float]]:
@@ -264,10 +298,12 @@ def loadavg() -> str:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--rounds", type=int, default=5, help="alternating rounds per robot")
-    ap.add_argument("--states", type=int, default=100_000, help="random states per run")
+    ap.add_argument("--rounds", type=int, default=5, help="passes over the states")
+    ap.add_argument("--states", type=int, default=100_000, help="random states per program")
+    ap.add_argument("--burst", type=int, default=1000, help="states per timed burst")
+    ap.add_argument("--cpu", type=int, help="the CPU both programs run on (default: the last)")
     ap.add_argument("--check-states", type=int, default=5, help="states for the agreement check")
-    ap.add_argument("--json", type=Path, help="also write the medians and all rounds here")
+    ap.add_argument("--json", type=Path, help="also write the medians and all bursts here")
     opt = ap.parse_args()
 
     prefix = cmeel_prefix()
@@ -296,44 +332,88 @@ def main() -> int:
             return 1
 
     load_before = loadavg()
-    rounds: dict[str, dict[str, dict[str, list[float]]]] = {
-        n: {"pinocchio": {}, "limbkin": {}} for n, _ in robots
+    # (robot, label) -> side -> burst times; and the ratio of each pair of bursts
+    bursts: dict[str, dict[str, dict[str, list[float]]]] = {
+        n: {"pinocchio": {}, "limbkin": {}, "ratio": {}} for n, _ in robots
     }
+    per_round = max(1, opt.states // opt.burst)
+    cpu = opt.cpu
+    if cpu is None and hasattr(os, "sched_getaffinity"):
+        cpu = max(os.sched_getaffinity(0))  # both programs on the same (last) CPU
     t0 = time.time()
-    for r in range(opt.rounds):
-        for name, args in robots:
-            order = [("pinocchio", CPP_BIN), ("limbkin", RUST_BIN)]
-            if r % 2:
-                order.reverse()  # alternate who goes first
-            for side, binary in order:
-                for alg, us in parse_times(run(binary, args)).items():
-                    rounds[name][side].setdefault(alg, []).append(us)
-        log(f"bench-cpp: round {r + 1}/{opt.rounds} done ({time.time() - t0:.0f} s)")
+    # every robot's pair of programs loaded at once; then round by round, burst by burst,
+    # every robot and every algorithm in turn: a slow phase of the machine (seen here: 2x
+    # over tenths of a second, and worse for dense floating-point code than for Pinocchio's)
+    # then falls on a few bursts of each row, not on all bursts of one row
+    servers = {
+        name: {
+            "pinocchio": Server(CPP_BIN, args + ["--serve"], cpu),
+            "limbkin": Server(RUST_BIN, args + ["--serve"], cpu),
+        }
+        for name, args in robots
+    }
+    try:
+        for name, _ in robots:  # warm-up: one pass over 1,000 states each
+            for label, cname, rname in ROWS:
+                alg = {"pinocchio": cname, "limbkin": rname}
+                for side, srv in servers[name].items():
+                    srv.time(alg[side], 0, min(opt.states, 1000))
+        pair = 0
+        for r in range(opt.rounds):
+            for b in range(per_round):
+                k0 = b * opt.burst
+                for name, _ in robots:
+                    d = bursts[name]
+                    for label, cname, rname in ROWS:
+                        alg = {"pinocchio": cname, "limbkin": rname}
+                        order = ["pinocchio", "limbkin"]
+                        if pair % 2:
+                            order.reverse()  # alternate who goes first
+                        pair += 1
+                        t = {side: servers[name][side].time(alg[side], k0, opt.burst)
+                             for side in order}  # fmt: skip
+                        for side in order:
+                            d[side].setdefault(label, []).append(t[side])
+                        d["ratio"].setdefault(label, []).append(t["limbkin"] / t["pinocchio"])
+            log(f"bench-cpp: round {r + 1}/{opt.rounds} done ({time.time() - t0:.0f} s)")
+    finally:
+        for pairs in servers.values():
+            for srv in pairs.values():
+                srv.close()
     load_after = loadavg()
 
-    med = {
-        n: {s: {a: statistics.median(v) for a, v in d.items()} for s, d in sides.items()}
-        for n, sides in rounds.items()
-    }
     print()
     print(
-        f"limbkin (Rust) vs Pinocchio {pin_version(prefix)} (C++), µs per call, median of "
-        f"{opt.rounds} alternating rounds of {opt.states:,} random states in [-1, 1]; "
+        f"limbkin (Rust) vs Pinocchio {pin_version(prefix)} (C++), µs per call: {opt.rounds} "
+        f"rounds over {opt.states:,} random states in [-1, 1], in alternating bursts of "
+        f"{opt.burst:,} states (limbkin, Pinocchio, Pinocchio, limbkin, ...); medians over the "
+        f"bursts, and the ratio is the median of the ratios of the two bursts of each pair; both "
+        f"programs on CPU {cpu}; "
         f"{cpu_name()}, {os.cpu_count()} cores; load average {load_before} before, "
         f"{load_after} after"
     )
     print()
-    print("| robot | algorithm | Pinocchio µs | limbkin µs | limbkin / Pinocchio | ≤ 0.5 |")
-    print("|---|---|---:|---:|---:|:-:|")
+    print(
+        "| robot | algorithm | Pinocchio µs | limbkin µs | limbkin / Pinocchio "
+        "| middle half of the ratios | ≤ 0.5 |"
+    )
+    print("|---|---|---:|---:|---:|---:|:-:|")
     table = []
     for name, _ in robots:
-        for label, cname, rname in ROWS:
-            p, l = med[name]["pinocchio"][cname], med[name]["limbkin"][rname]
-            ratio = l / p
+        d = bursts[name]
+        for label, _c, _r in ROWS:
+            p = statistics.median(d["pinocchio"][label])
+            lk = statistics.median(d["limbkin"][label])
+            qs = statistics.quantiles(d["ratio"][label], n=4)
+            ratio = statistics.median(d["ratio"][label])
             table.append({"robot": name, "algorithm": label, "pinocchio_us": p,
-                          "limbkin_us": l, "ratio": ratio})  # fmt: skip
+                          "limbkin_us": lk, "ratio": ratio,
+                          "ratio_quartiles": [qs[0], qs[2]]})  # fmt: skip
             mark = "✓" if ratio <= 0.5 else "✗"
-            print(f"| {name} | {label} | {p:.4f} | {l:.4f} | {ratio:.3f} | {mark} |")
+            print(
+                f"| {name} | {label} | {p:.4f} | {lk:.4f} | {ratio:.3f} "
+                f"| {qs[0]:.3f}–{qs[2]:.3f} | {mark} |"
+            )
     print()
     print(
         "Pinocchio's crba and computeMinverse fill the upper triangle only; the timing includes "
@@ -352,9 +432,10 @@ def main() -> int:
                     "loadavg_after": load_after,
                     "rounds": opt.rounds,
                     "states": opt.states,
+                    "burst": opt.burst,
                     "cxxflags": CXXFLAGS,
                     "table": table,
-                    "all_rounds": rounds,
+                    "bursts": bursts,
                 },
                 indent=1,
             )

@@ -1,6 +1,6 @@
 // Pinocchio's side of the Rust-vs-C++ comparison (benches/cpp/compare.py, `make bench-cpp`).
 //
-//   timings URDF TIP_FRAME [BASE] [--states N] [--check K]
+//   timings URDF TIP_FRAME [BASE] [--states N] [--check K] [--serve]
 //
 // Loads URDF with pinocchio::urdf::buildModel and reduces it to the chain BASE → TIP the way
 // limbkin builds its model: every joint that does not support TIP is locked at neutral with
@@ -13,6 +13,12 @@
 // --check K prints, instead of the timings, every algorithm's output on the first K states
 // at full precision (`check K NAME x0 x1 ...`, matrices column-major) for the comparison
 // with limbkin.
+//
+// --serve reads commands `NAME K0 COUNT` from stdin, one per line, and answers each with one
+// line: the mean microseconds per call of NAME over the states K0, K0 + 1, ... (COUNT of them,
+// modulo N), after 16 untimed calls. benches/cpp/compare.py drives this program and the Rust
+// one in alternating bursts of a thousand states, so both sides see the same machine (a
+// shared VM's speed drifts by 2x over tenths of a second).
 //
 // Build (generic x86-64; -march=native crashes through an Eigen alignment mismatch with the
 // prebuilt libraries): see benches/cpp/compare.py.
@@ -94,10 +100,13 @@ static int run(int argc, char ** argv)
 {
   std::vector<std::string> pos;
   std::size_t n_states = 100000, n_check = 0;
+  bool serve = false;
   for (int i = 1; i < argc; ++i)
   {
     std::string a = argv[i];
-    if ((a == "--states" || a == "--check") && i + 1 < argc)
+    if (a == "--serve")
+      serve = true;
+    else if ((a == "--states" || a == "--check") && i + 1 < argc)
       (a == "--states" ? n_states : n_check) = std::strtoul(argv[++i], nullptr, 10);
     else if (a.rfind("--", 0) == 0)
       die("unknown option " + a);
@@ -106,7 +115,8 @@ static int run(int argc, char ** argv)
   }
   if (pos.size() < 2 || pos.size() > 3)
   {
-    std::fprintf(stderr, "usage: timings URDF TIP_FRAME [BASE] [--states N] [--check K]\n");
+    std::fprintf(
+      stderr, "usage: timings URDF TIP_FRAME [BASE] [--states N] [--check K] [--serve]\n");
     return 2;
   }
   if (n_states == 0)
@@ -163,8 +173,8 @@ static int run(int argc, char ** argv)
   pin::Data::Matrix6x J = pin::Data::Matrix6x::Zero(6, n), dJ = pin::Data::Matrix6x::Zero(6, n);
   const auto LWA = pin::LOCAL_WORLD_ALIGNED;
 
-  // The algorithms, on state k; each leaves its output in data / J / dJ. `bench` runs one
-  // over all states (the loop is instantiated per algorithm: no indirect call).
+  // The algorithms, on state k; each leaves its output in data / J / dJ. `time_burst` runs one
+  // over a range of states (the loop is instantiated per algorithm: no indirect call).
   auto fk = [&](std::size_t k) {
     pin::forwardKinematics(model, data, qs[k]);
     do_not_optimize(pin::updateFramePlacement(model, data, tip));
@@ -246,29 +256,67 @@ static int run(int argc, char ** argv)
     return 0;
   }
 
-  auto bench = [&](const char * name, auto && run) {
-    for (std::size_t k = 0; k < std::min<std::size_t>(n_states, 1000); ++k) // warm-up
-      run(k);
+  // the mean time per call of `run` over COUNT states from K0 (modulo N), after 16 untimed
+  auto time_burst = [&](auto && run, std::size_t k0, std::size_t count) {
+    for (std::size_t k = 0; k < 16; ++k)
+      run((k0 + k) % n_states);
     const auto t0 = Clock::now();
-    for (std::size_t k = 0; k < n_states; ++k)
-      run(k);
+    for (std::size_t k = 0; k < count; ++k)
+      run((k0 + k) % n_states);
     const auto t1 = Clock::now();
     sink = data.tau[0] + data.M(0, 0) + J(0, 0) + dJ(0, 0);
-    const double us = std::chrono::duration<double, std::micro>(t1 - t0).count() / double(n_states);
+    return std::chrono::duration<double, std::micro>(t1 - t0).count() / double(count);
+  };
+  // every algorithm by name; false for an unknown one
+  auto dispatch = [&](const std::string & name, std::size_t k0, std::size_t count, double & us) {
+    if (name == "fk") us = time_burst(fk, k0, count);
+    else if (name == "jacobian") us = time_burst(jacobian, k0, count);
+    else if (name == "jacobian_dot") us = time_burst(jacobian_dot, k0, count);
+    else if (name == "rnea") us = time_burst(rnea, k0, count);
+    else if (name == "gravity") us = time_burst(gravity, k0, count);
+    else if (name == "crba") us = time_burst(crba, k0, count);
+    else if (name == "crba_world") us = time_burst(crba_world, k0, count);
+    else if (name == "aba") us = time_burst(aba, k0, count);
+    else if (name == "aba_world") us = time_burst(aba_world, k0, count);
+    else if (name == "minv") us = time_burst(minv, k0, count);
+    else if (name == "coriolis") us = time_burst(coriolis, k0, count);
+    else return false;
+    return true;
+  };
+  static const char * const names[] = {"fk",       "jacobian",   "jacobian_dot", "rnea",
+                                       "gravity",  "crba",       "crba_world",   "aba",
+                                       "aba_world", "minv",      "coriolis"};
+
+  if (serve)
+  {
+    char name[64];
+    unsigned long long k0, count;
+    char line[256];
+    while (std::fgets(line, sizeof line, stdin))
+    {
+      double us = 0.0;
+      if (std::sscanf(line, "%63s %llu %llu", name, &k0, &count) != 3 || count == 0
+          || !dispatch(name, std::size_t(k0), std::size_t(count), us))
+      {
+        std::printf("error %s", line);
+        std::fflush(stdout);
+        continue;
+      }
+      std::printf("%.6f\n", us);
+      std::fflush(stdout);
+    }
+    return 0;
+  }
+
+  // each algorithm once over all states, after a warm-up of 1,000
+  for (const char * name : names)
+  {
+    double us = 0.0;
+    dispatch(name, 0, std::min<std::size_t>(n_states, 1000), us);
+    dispatch(name, 0, n_states, us);
     std::printf("%s %.4f\n", name, us);
     std::fflush(stdout);
-  };
-  bench("fk", fk);
-  bench("jacobian", jacobian);
-  bench("jacobian_dot", jacobian_dot);
-  bench("rnea", rnea);
-  bench("gravity", gravity);
-  bench("crba", crba);
-  bench("crba_world", crba_world);
-  bench("aba", aba);
-  bench("aba_world", aba_world);
-  bench("minv", minv);
-  bench("coriolis", coriolis);
+  }
   return 0;
 }
 
