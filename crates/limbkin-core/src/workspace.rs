@@ -85,13 +85,15 @@ pub struct RneaData<T: Real, S: Storage> {
 pub struct CrbaData<T: Real, S: Storage> {
     /// Mass matrix `M(q)` (full, symmetric).
     pub mass_matrix: S::Matrix<T>,
-    /// `cos θ_k`, `sin θ_k` and `d_k` of the links' DH transforms (the CRBA in DH frames).
+    /// `cos θ_k`, `sin θ_k` and `d_k` of the links' DH transforms (the CRBA and the RNEA
+    /// in DH frames).
     pub dh_cos: S::Vector<T>,
     /// See `dh_cos`.
     pub dh_sin: S::Vector<T>,
     /// See `dh_cos`.
     pub dh_d: S::Vector<T>,
-    /// The columns `Ic_k S_k`, carried from link to link (the CRBA in DH frames).
+    /// The columns `Ic_k S_k`, carried from link to link (the CRBA in DH frames); the
+    /// bodies' wrenches between the two passes of the RNEA in DH frames.
     pub dh_wrench: S::Jacobian<T>,
 }
 

@@ -280,11 +280,24 @@ fn joint_reaction_wrenches_hold_the_weight_of_the_subtree() {
         let g = *model.gravity();
         for _ in 0..20 {
             let q = rng.configuration(&model);
-            rnea(&model, &mut ws, &q, &vec![0.0; n], &vec![0.0; n], &[]).unwrap();
+            let zero = vec![0.0; n];
             let mut lwa = vec![Force::zero(); n];
-            joint_reaction_wrenches(&model, &ws, Reference::LocalWorldAligned, &mut lwa).unwrap();
+            let lwa_ref = Reference::LocalWorldAligned;
+            joint_reaction_wrenches(&model, &mut ws, &q, &zero, &zero, &[], lwa_ref, &mut lwa)
+                .unwrap();
             let mut world = vec![Force::zero(); n];
-            joint_reaction_wrenches(&model, &ws, Reference::World, &mut world).unwrap();
+            let world_ref = Reference::World;
+            joint_reaction_wrenches(
+                &model,
+                &mut ws,
+                &q,
+                &zero,
+                &zero,
+                &[],
+                world_ref,
+                &mut world,
+            )
+            .unwrap();
             for i in 1..=n {
                 // at rest the parent carries the subtree's weight: f = -m g, n = Σ m_j (c_j - p_i) × (-g)
                 let p_i = ws.kin.o_m_i[i].translation;

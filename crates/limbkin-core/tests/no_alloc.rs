@@ -201,10 +201,21 @@ fn every_algorithm_allocates_nothing<S: Storage>(model: &Model<f64, S>) {
                 Reference::LocalWorldAligned,
             )];
             rnea(&model, &mut ws, &q, &qd, &qd, &f).unwrap();
+            rnea(&model, &mut ws, &q, &qd, &qd, &[]).unwrap();
             gravity_torques(&model, &mut ws, &q).unwrap();
             nonlinear_effects(&model, &mut ws, &q, &qd).unwrap();
             static_torques(&model, &mut ws, &q, &f).unwrap();
-            joint_reaction_wrenches(&model, &ws, Reference::World, &mut wrenches).unwrap();
+            joint_reaction_wrenches(
+                &model,
+                &mut ws,
+                &q,
+                &qd,
+                &qd,
+                &f,
+                Reference::World,
+                &mut wrenches,
+            )
+            .unwrap();
             crba(&model, &mut ws, &q).unwrap();
             minv(&model, &mut ws, &q).unwrap();
             minv_cholesky(&model, &mut ws, &q).unwrap();

@@ -5,7 +5,7 @@
 use crate::declare::ParseOption;
 use crate::robot::Robot;
 use limbkin_core::algo::external::ExternalWrench;
-use limbkin_core::algo::rnea::{joint_reaction_wrenches, rnea};
+use limbkin_core::algo::rnea::joint_reaction_wrenches;
 use limbkin_core::{Force, Model, Reference, Workspace};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -43,7 +43,6 @@ pub(crate) fn reaction_wrenches(
     out: &mut [f64],
 ) -> limbkin_core::Result<()> {
     let n = m.dof();
-    rnea(m, ws, q, qd, qdd, f_ext)?;
     // the model's dof is small (≤ a few dozen): a stack buffer, no allocation
     let mut buf = [Force::zero(); 64];
     let chunk = &mut buf[..n.min(64)];
@@ -55,7 +54,7 @@ pub(crate) fn reaction_wrenches(
             ),
         ));
     }
-    joint_reaction_wrenches(m, ws, reference, chunk)?;
+    joint_reaction_wrenches(m, ws, q, qd, qdd, f_ext, reference, chunk)?;
     for (k, f) in chunk.iter().enumerate() {
         out[6 * k..6 * k + 6].copy_from_slice(f.to_vector().as_slice());
     }

@@ -24,6 +24,7 @@
 //! ```
 //! A model whose frames fail their check (nearly parallel axes) uses the recursion above.
 
+use super::dh_steps::{link_angles, project, wrench_up};
 use super::jacobian::column;
 use super::kinematics::forward_kinematics_unchecked;
 use crate::error::{check_state, Result};
@@ -31,7 +32,6 @@ use crate::model::dh_frames::DhLink;
 use crate::model::joint::JointKind;
 use crate::model::Model;
 use crate::spatial::inertia::OriginInertia;
-use crate::spatial::sincos::sin_cos_slice;
 use crate::storage::Storage;
 use crate::workspace::{CrbaData, JacobianData, KinematicsData, Workspace};
 use crate::Real;
@@ -181,35 +181,6 @@ fn axis_step<T: Real>(
     (block, column, [hu, hv, hw + m * t])
 }
 
-/// A wrench `[f; n]` (moment about the frame origin) carried from link `k`'s DH frame to
-/// link `k − 1`'s: `n += t × f` for the shifts, `(f, n) ← (R f, R n)` for the rotations.
-#[inline(always)]
-fn wrench_up<T: Real>(w: &mut [T; 6], dh: &DhLink<T>, (ct, st): (T, T), d: T) {
-    let [fx, fy, fz, nx, ny, nz] = *w;
-    // Tz(d): t × f = d (−f_y, f_x, 0)
-    let (nx, ny) = (nx - d * fy, ny + d * fx);
-    // Rz(θ)
-    let (fx, fy) = (ct * fx - st * fy, st * fx + ct * fy);
-    let (nx, ny) = (ct * nx - st * ny, st * nx + ct * ny);
-    // Tx(a): t × f = a (0, −f_z, f_y)
-    let a = dh.a;
-    let (ny, nz) = (ny - a * fz, nz + a * fy);
-    // Rx(α)
-    let (c, s) = (dh.cos_alpha, dh.sin_alpha);
-    let (fy, fz) = (c * fy - s * fz, s * fy + c * fz);
-    let (ny, nz) = (c * ny - s * nz, s * ny + c * nz);
-    *w = [fx, fy, fz, nx, ny, nz];
-}
-
-/// `S_kᵀ w`: the moment about `z` (revolute) or the force along `z` (prismatic).
-#[inline(always)]
-fn project<T: Real>(kind: JointKind, w: &[T; 6]) -> T {
-    match kind {
-        JointKind::Revolute => w[5],
-        JointKind::Prismatic => w[2],
-    }
-}
-
 /// The CRBA in the links' DH frames (`model::dh_frames`), Featherstone 2008, Table 6.2 in
 /// body coordinates: for `k = n..1`, `F = Ic_k S_k`, `M_kk = S_kᵀ F`, then `F` carried to
 /// each ancestor `j`, `M_jk = S_jᵀ F`; `Ic_{k-1} = I_{k-1} + X_k* Ic_k X_kᵀ`. Every
@@ -223,29 +194,13 @@ pub(crate) fn crba_dh_unchecked<T: Real, S: Storage>(
     use crate::storage::{JacobianBuf, VectorBuf};
     let joints = model.joints();
     let n = joints.len();
-    {
-        let (cos, sin, dd) = (
-            ws.dh_cos.as_mut_slice(),
-            ws.dh_sin.as_mut_slice(),
-            ws.dh_d.as_mut_slice(),
-        );
-        const CHUNK: usize = 8;
-        for start in (0..n).step_by(CHUNK) {
-            let len = CHUNK.min(n - start);
-            let mut theta = [T::zero(); CHUNK];
-            for l in 0..len {
-                let (j, ql) = (&joints[start + l], q[start + l]);
-                (theta[l], dd[start + l]) = match j.kind {
-                    JointKind::Revolute => (j.dh.theta0 + ql, j.dh.d0),
-                    JointKind::Prismatic => (j.dh.theta0, j.dh.d0 + ql),
-                };
-            }
-            let (mut s, mut c) = ([T::zero(); CHUNK], [T::zero(); CHUNK]);
-            sin_cos_slice(&theta[..len], &mut s, &mut c);
-            sin[start..start + len].copy_from_slice(&s[..len]);
-            cos[start..start + len].copy_from_slice(&c[..len]);
-        }
-    }
+    link_angles(
+        joints,
+        q,
+        ws.dh_cos.as_mut_slice(),
+        ws.dh_sin.as_mut_slice(),
+        ws.dh_d.as_mut_slice(),
+    );
     let (cos, sin, dd) = (
         ws.dh_cos.as_slice(),
         ws.dh_sin.as_slice(),
@@ -292,68 +247,15 @@ pub(crate) fn crba_dh_unchecked<T: Real, S: Storage>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algo::dh_steps::tests::models_with_random_chains;
     use crate::rng::SplitMix64;
-    use crate::spatial::{inertia::Inertia, rotation::rpy_to_matrix, se3::SE3};
-    use crate::ChainBuilder;
-    use nalgebra::{Matrix3, Vector3};
-
-    /// A random chain: revolute and prismatic joints, coordinate and general axes, random
-    /// placements, some pairs of axes parallel or intersecting.
-    fn chain(rng: &mut SplitMix64, n: usize) -> Model<f64> {
-        let mut u = |lo: f64, hi: f64| rng.uniform(lo, hi);
-        let mut b = ChainBuilder::<f64>::new().name("random");
-        for i in 0..n {
-            let kind = if u(0.0, 1.0) < 0.8 {
-                JointKind::Revolute
-            } else {
-                JointKind::Prismatic
-            };
-            let axis = match (u(0.0, 4.0)) as u32 {
-                0 => Vector3::x(),
-                1 => -Vector3::y(),
-                2 => Vector3::z(),
-                _ => Vector3::new(u(-1.0, 1.0), u(-1.0, 1.0), u(0.1, 1.0)),
-            };
-            let rotation = match (u(0.0, 3.0)) as u32 {
-                0 => Matrix3::identity(), // axes parallel to the previous one's
-                _ => rpy_to_matrix(u(-3.0, 3.0), u(-1.5, 1.5), u(-3.0, 3.0)),
-            };
-            let offset = if u(0.0, 1.0) < 0.2 {
-                Vector3::zeros() // intersecting axes
-            } else {
-                Vector3::new(u(-0.3, 0.3), u(-0.3, 0.3), u(-0.3, 0.3))
-            };
-            b = b.joint(
-                &alloc::format!("j{i}"),
-                kind,
-                SE3::new(rotation, offset),
-                axis,
-            );
-            let c = Vector3::new(u(-0.2, 0.2), u(-0.2, 0.2), u(-0.2, 0.2));
-            let d = Matrix3::from_diagonal(&Vector3::new(u(0.01, 0.1), u(0.01, 0.1), u(0.01, 0.1)));
-            let r = rpy_to_matrix(u(-3.0, 3.0), u(-1.5, 1.5), u(-3.0, 3.0));
-            b = b.body(
-                &alloc::format!("l{i}"),
-                Inertia::new(u(0.5, 3.0), c, r * d * r.transpose()),
-            );
-        }
-        b.build().expect("a valid chain")
-    }
 
     /// The DH-frame CRBA against the base-axes CRBA (an independent formulation: poses in
     /// base axes, composite inertias at the base origin, `M_ij = J_jᵀ Ic_i J_i`).
     #[test]
     fn dh_frames_give_the_mass_matrix_of_the_base_axes_algorithm() {
         let mut rng = SplitMix64::new(7);
-        let mut models: alloc::vec::Vec<Model<f64>> = crate::robots::CATALOGUE
-            .iter()
-            .filter_map(|e| crate::robots::by_name::<f64, crate::Heap>(e.name, &[]))
-            .map(|m| m.expect("a built-in model"))
-            .collect();
-        let built_in = models.len();
-        for k in 0..300 {
-            models.push(chain(&mut rng, 1 + k % 9));
-        }
+        let (models, built_in) = models_with_random_chains(&mut rng, 300);
         let mut with_dh = 0;
         for (index, model) in models.iter().enumerate() {
             let mut ws = Workspace::new(model);

@@ -4,6 +4,7 @@ pub mod aba;
 pub mod cholesky;
 pub mod coriolis;
 pub mod crba;
+pub(crate) mod dh_steps;
 pub mod energy;
 pub mod external;
 pub mod jacobian;

@@ -12,6 +12,14 @@
 //! ```
 //! Newton's and Euler's laws per body (lecture notes, "Newton's Second Law of Motion").
 //!
+//! [`rnea`] and [`nonlinear_effects`] run the same recursion in the links' modified-DH
+//! frames that the model finds when it is built (`model::dh_frames`; τ does not depend on
+//! the frames bodies are described in): each `X_i` is then two coordinate-axis rotations
+//! and two axis shifts (`dh_steps`), `S_i` is `z`, and no pose is formed. Gravity enters
+//! as `a_0 = −R_0ᵀ g` in the first link's frame at `q = 0`. With external wrenches (given
+//! on frames, so their poses are needed), or when the frames fail their check, the
+//! recursion above runs.
+//!
 //! Gravity alone (`q̇ = q̈ = 0`) needs no recursion on motions: every body has the base's
 //! acceleration `-g`, so its wrench in WORLD is its weight at its centre of mass, and the
 //! wrench a joint transmits is the weight of everything it carries:
@@ -21,13 +29,15 @@
 //!                 f_i = oX_i⁻* F;  τ_i = S_iᵀ f_i                            (joint frame)
 //! ```
 
+use super::dh_steps::{link_angles, motion_down, project, wrench_up};
 use super::external::{gather_external, ExternalWrench};
 use super::kinematics::forward_kinematics_unchecked;
 use crate::error::{check_state, check_vector, Result};
+use crate::model::joint::JointKind;
 use crate::model::{Model, Reference};
-use crate::spatial::{force::Force, motion::Motion};
-use crate::storage::Storage;
-use crate::workspace::{KinematicsData, RneaData, Workspace};
+use crate::spatial::{force::Force, inertia::OriginInertia, motion::Motion};
+use crate::storage::{Storage, VectorBuf};
+use crate::workspace::{CrbaData, KinematicsData, RneaData, Workspace};
 use crate::Real;
 
 /// The recursion; `qd`/`qdd` of `None` mean zero (skips work). Fills `kin.v`, `kin.a`,
@@ -89,6 +99,116 @@ pub(crate) fn rnea_unchecked<T: Real, S: Storage>(
     Ok(())
 }
 
+/// The recursion in the links' DH frames (module docs), on checked inputs, without
+/// external wrenches; `qd`/`qdd` of `None` mean zero. Writes `tau` only; the DH scratch of
+/// `ws` (angles, and the body wrenches between the passes) is its working space.
+fn rnea_dh_unchecked<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &mut CrbaData<T, S>,
+    tau: &mut [T],
+    q: &[T],
+    qd: Option<&[T]>,
+    qdd: Option<&[T]>,
+) {
+    use crate::storage::{JacobianBuf, VectorBuf};
+    let joints = model.joints();
+    let (cos, sin, dd) = (
+        ws.dh_cos.as_mut_slice(),
+        ws.dh_sin.as_mut_slice(),
+        ws.dh_d.as_mut_slice(),
+    );
+    link_angles(joints, q, cos, sin, dd);
+    let wrenches = ws.dh_wrench.as_mut_slice();
+    let z = T::zero();
+    // the base's acceleration −g, in F_0's axes
+    let g = joints[0].dh.base_rotation.tr_mul(model.gravity());
+    let (mut v, mut a) = ([z; 6], [-g.x, -g.y, -g.z, z, z, z]);
+    for (k, joint) in joints.iter().enumerate() {
+        let (dh, angles) = (&joint.dh, (cos[k], sin[k]));
+        motion_down(&mut v, dh, angles, dd[k]);
+        motion_down(&mut a, dh, angles, dd[k]);
+        let (qd_k, qdd_k) = (qd.map_or(z, |x| x[k]), qdd.map_or(z, |x| x[k]));
+        // + S q̇, + v × S q̇ (S q̇ × S q̇ = 0: v may include it), + S q̈; S = z
+        match joint.kind {
+            JointKind::Revolute => {
+                v[5] += qd_k;
+                a[0] += qd_k * v[1];
+                a[1] -= qd_k * v[0];
+                a[3] += qd_k * v[4];
+                a[4] -= qd_k * v[3];
+                a[5] += qdd_k;
+            }
+            JointKind::Prismatic => {
+                v[2] += qd_k;
+                a[0] += qd_k * v[4];
+                a[1] -= qd_k * v[3];
+                a[2] += qdd_k;
+            }
+        }
+        let f = body_wrench(&dh.body, &v, &a);
+        wrenches[6 * k..6 * k + 6].copy_from_slice(&f);
+    }
+    // the child's wrench, in this link's frame
+    let mut carried = [z; 6];
+    for k in (0..joints.len()).rev() {
+        let joint = &joints[k];
+        let mut f: [T; 6] = core::array::from_fn(|c| wrenches[6 * k + c] + carried[c]);
+        tau[k] = project(joint.kind, &f) + joint.armature * qdd.map_or(z, |x| x[k]);
+        if k > 0 {
+            wrench_up(&mut f, &joint.dh, (cos[k], sin[k]), dd[k]);
+            carried = f;
+        }
+    }
+}
+
+/// `I a + v ×* (I v)` for a body of mass `m`, first moment `h` and rotational inertia `I_o`
+/// about the frame origin: `I m = [m v − h × ω; I_o ω + h × v]` for `m = [v; ω]`, and
+/// `v ×* [p; L] = [ω × p; ω × L + v × p]`.
+#[inline(always)]
+fn body_wrench<T: Real>(body: &OriginInertia<T>, v: &[T; 6], a: &[T; 6]) -> [T; 6] {
+    let mass = body.mass;
+    let (h, r) = (&body.first_moment, &body.rotational);
+    let cross = |x: [T; 3], y: [T; 3]| {
+        [
+            x[1] * y[2] - x[2] * y[1],
+            x[2] * y[0] - x[0] * y[2],
+            x[0] * y[1] - x[1] * y[0],
+        ]
+    };
+    let h = [h.x, h.y, h.z];
+    let times = |m: &[T; 6]| -> ([T; 3], [T; 3]) {
+        let (lin, ang) = ([m[0], m[1], m[2]], [m[3], m[4], m[5]]);
+        let (hw, hv) = (cross(h, ang), cross(h, lin));
+        let p = [
+            mass * lin[0] - hw[0],
+            mass * lin[1] - hw[1],
+            mass * lin[2] - hw[2],
+        ];
+        let l: [T; 3] = core::array::from_fn(|i| {
+            r[(i, 0)] * ang[0] + r[(i, 1)] * ang[1] + r[(i, 2)] * ang[2] + hv[i]
+        });
+        (p, l)
+    };
+    let (ia_f, ia_n) = times(a);
+    let (p, l) = times(v);
+    let (lin, ang) = ([v[0], v[1], v[2]], [v[3], v[4], v[5]]);
+    let (wp, wl, vp) = (cross(ang, p), cross(ang, l), cross(lin, p));
+    [
+        ia_f[0] + wp[0],
+        ia_f[1] + wp[1],
+        ia_f[2] + wp[2],
+        ia_n[0] + wl[0] + vp[0],
+        ia_n[1] + wl[1] + vp[1],
+        ia_n[2] + wl[2] + vp[2],
+    ]
+}
+
+/// Whether [`rnea_dh_unchecked`] serves the call: the model has DH frames and no external
+/// wrench is given.
+fn dh_serves<T: Real, S: Storage>(model: &Model<T, S>, f_ext: &[ExternalWrench<T>]) -> bool {
+    f_ext.is_empty() && model.joints().iter().all(|j| j.dh.valid)
+}
+
 /// [`gravity_torques`] on checked inputs: the weights of the subtrees (module docs). Fills
 /// `kin` (poses), `rnea.f` and `rnea.tau` as [`rnea_unchecked`] does with `q̇ = q̈ = 0`.
 fn gravity_unchecked<T: Real, S: Storage>(
@@ -114,7 +234,8 @@ fn gravity_unchecked<T: Real, S: Storage>(
 }
 
 /// Inverse dynamics `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) - Σ Jᵀ f_ext` (plus armature · q̈).
-/// Writes `ws.rnea.tau` and returns it; `ws.rnea.f` then holds the joint reaction wrenches.
+/// Writes `ws.rnea.tau` and returns it (the wrenches each joint transmits:
+/// [`joint_reaction_wrenches`]).
 ///
 /// # Example: a point mass on a 1 m horizontal arm needs m·g·l to hold
 /// ```
@@ -142,15 +263,20 @@ pub fn rnea<'w, T: Real, S: Storage>(
     check_state(model, ws, q)?;
     check_vector("qd", qd, n)?;
     check_vector("qdd", qdd, n)?;
-    rnea_unchecked(
-        model,
-        &mut ws.kin,
-        &mut ws.rnea,
-        q,
-        Some(qd),
-        Some(qdd),
-        f_ext,
-    )?;
+    if dh_serves(model, f_ext) {
+        let tau = ws.rnea.tau.as_mut_slice();
+        rnea_dh_unchecked(model, &mut ws.crba, tau, q, Some(qd), Some(qdd));
+    } else {
+        rnea_unchecked(
+            model,
+            &mut ws.kin,
+            &mut ws.rnea,
+            q,
+            Some(qd),
+            Some(qdd),
+            f_ext,
+        )?;
+    }
     Ok(&ws.rnea.tau)
 }
 
@@ -176,7 +302,12 @@ pub fn nonlinear_effects<'w, T: Real, S: Storage>(
 ) -> Result<&'w S::Vector<T>> {
     check_state(model, ws, q)?;
     check_vector("qd", qd, model.dof())?;
-    rnea_unchecked(model, &mut ws.kin, &mut ws.rnea, q, Some(qd), None, &[])?;
+    if dh_serves(model, &[]) {
+        let tau = ws.rnea.tau.as_mut_slice();
+        rnea_dh_unchecked(model, &mut ws.crba, tau, q, Some(qd), None);
+    } else {
+        rnea_unchecked(model, &mut ws.kin, &mut ws.rnea, q, Some(qd), None, &[])?;
+    }
     Ok(&ws.rnea.tau)
 }
 
@@ -195,24 +326,43 @@ pub fn static_torques<'w, T: Real, S: Storage>(
 }
 
 /// The wrench each joint transmits from its parent body to its child body (joint reaction
-/// force and moment, what biomechanics calls joint reaction forces), after [`rnea`] (or
-/// any function of this file), written to `out[k]` for joint `k + 1`:
+/// force and moment, what biomechanics calls joint reaction forces) in the motion
+/// `(q, q̇, q̈)` under `f_ext`, by the RNEA in joint frames (`ws.rnea.f`, with the poses in
+/// `ws.kin`; `ws.rnea.tau` gets τ), written to `out[k]` for joint `k + 1`:
 /// - [`Reference::Local`]: in the joint frame, moment about the joint origin (`data.f`);
 /// - [`Reference::LocalWorldAligned`]: base axes, moment about the joint origin;
 /// - [`Reference::World`]: base axes, moment about the base origin.
+#[allow(clippy::too_many_arguments)]
 pub fn joint_reaction_wrenches<T: Real, S: Storage>(
     model: &Model<T, S>,
-    ws: &Workspace<T, S>,
+    ws: &mut Workspace<T, S>,
+    q: &[T],
+    qd: &[T],
+    qdd: &[T],
+    f_ext: &[ExternalWrench<T>],
     reference: Reference,
     out: &mut [Force<T>],
 ) -> Result<()> {
-    if out.len() != model.dof() {
+    let n = model.dof();
+    check_state(model, ws, q)?;
+    check_vector("qd", qd, n)?;
+    check_vector("qdd", qdd, n)?;
+    if out.len() != n {
         return Err(crate::Error::DimensionMismatch {
             argument: "out",
             expected: model.dof(),
             got: out.len(),
         });
     }
+    rnea_unchecked(
+        model,
+        &mut ws.kin,
+        &mut ws.rnea,
+        q,
+        Some(qd),
+        Some(qdd),
+        f_ext,
+    )?;
     for (k, o) in out.iter_mut().enumerate() {
         let (f, m) = (&ws.rnea.f[k + 1], &ws.kin.o_m_i[k + 1]);
         *o = match reference {
@@ -225,4 +375,63 @@ pub fn joint_reaction_wrenches<T: Real, S: Storage>(
         };
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algo::dh_steps::tests::models_with_random_chains;
+    use crate::rng::SplitMix64;
+
+    /// The DH-frame RNEA against the joint-frame RNEA (an independent formulation: general
+    /// joint placements and axes, poses from forward kinematics), with and without q̇ and
+    /// q̈, under a gravity that is not along an axis, with armature.
+    #[test]
+    fn dh_frames_give_the_torques_of_the_joint_frame_recursion() {
+        let mut rng = SplitMix64::new(11);
+        let (mut models, built_in) = models_with_random_chains(&mut rng, 300);
+        let mut with_dh = 0;
+        for (index, model) in models.iter_mut().enumerate() {
+            model
+                .set_gravity(nalgebra::Vector3::new(1.5, -2.0, -9.0))
+                .unwrap();
+            for k in 0..model.dof() {
+                let d = crate::model::JointDynamics {
+                    armature: 0.01 * (k + 1) as f64,
+                    ..Default::default()
+                };
+                model.set_joint_dynamics(k, d).unwrap();
+            }
+            let model = &*model;
+            let n = model.dof();
+            let mut ws = Workspace::new(model);
+            let dh = dh_serves(model, &[]);
+            with_dh += usize::from(dh);
+            assert!(dh || index >= built_in, "{}: no DH frames", model.name());
+            for _ in 0..5 {
+                let mut draw =
+                    || -> alloc::vec::Vec<f64> { (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect() };
+                let (q, qd, qdd) = (draw(), draw(), draw());
+                let zero = alloc::vec![0.0; n];
+                for (v, a) in [(&qd, &qdd), (&qd, &zero), (&zero, &qdd), (&zero, &zero)] {
+                    let fast = rnea(model, &mut ws, &q, v, a, &[]).unwrap().clone();
+                    let h = nonlinear_effects(model, &mut ws, &q, v).unwrap().clone();
+                    rnea_unchecked(model, &mut ws.kin, &mut ws.rnea, &q, Some(v), Some(a), &[])
+                        .unwrap();
+                    let reference = ws.rnea.tau.clone();
+                    let err = (&fast - &reference).amax() / (1.0 + reference.amax());
+                    assert!(err <= 1e-12, "{} ({n} joints): {err:e}", model.name());
+                    rnea_unchecked(model, &mut ws.kin, &mut ws.rnea, &q, Some(v), None, &[])
+                        .unwrap();
+                    let err = (&h - &ws.rnea.tau).amax() / (1.0 + ws.rnea.tau.amax());
+                    assert!(err <= 1e-12, "{} h ({n} joints): {err:e}", model.name());
+                }
+            }
+        }
+        assert!(
+            with_dh >= models.len() * 9 / 10,
+            "{with_dh} of {}",
+            models.len()
+        );
+    }
 }

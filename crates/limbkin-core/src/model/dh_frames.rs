@@ -45,6 +45,9 @@ pub(crate) struct DhLink<T: Real> {
     pub d0: T,
     /// The link's inertia about `F_k`'s origin, in `F_k`'s axes.
     pub body: OriginInertia<T>,
+    /// The first link only: `F_0`'s axes in base axes (gravity in `F_0` is `Rᵀ g`);
+    /// identity on the others.
+    pub base_rotation: Matrix3<T>,
 }
 
 impl<T: Real> PartialEq for DhLink<T> {
@@ -63,6 +66,7 @@ impl<T: Real> Default for DhLink<T> {
             theta0: T::zero(),
             d0: T::zero(),
             body: OriginInertia::zero(),
+            base_rotation: Matrix3::identity(),
         }
     }
 }
@@ -179,6 +183,10 @@ fn compute<T: Real>(joints: &mut [Joint<T>]) -> Option<()> {
             valid: true,
             ..DhLink::default()
         };
+        if k == 0 {
+            // F_0 is F_1 at q = 0 (θ0_1 = d0_1 = 0, no twist or offset before it)
+            dh.base_rotation = f_k.rotation;
+        }
         if let Some((f_prev, x_prev)) = &prev {
             let z_prev = f_prev.rotation.column(2).into_owned();
             dh.cos_alpha = z_prev.dot(&z);

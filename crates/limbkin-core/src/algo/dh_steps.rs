@@ -1,0 +1,196 @@
+//! The run-time steps of the recursions in the links' modified-DH frames
+//! ([`crate::model::dh_frames`]): the CRBA ([`super::crba`]) and the RNEA ([`super::rnea`]).
+//!
+//! Link `k`'s frame is link `k − 1`'s moved by `X_k = Rx(α_k) · Tx(a_k) · Rz(θ_k) · Tz(d_k)`
+//! (Craig 2005, §3.4). A motion or a wrench crosses `X_k` in four steps about coordinate
+//! axes: a planar rotation by `(c, s)` and a shift along the axis, twice; no 3 × 3 rotation
+//! or pose in base axes is formed. Vectors are `[x, y, z]` arrays: motions
+//! `[v; ω]` (velocity of the origin, angular velocity) and wrenches `[f; n]` (moment about
+//! the origin), as everywhere in limbkin.
+
+use crate::model::dh_frames::DhLink;
+use crate::model::joint::{Joint, JointKind};
+use crate::spatial::sincos::sin_cos_slice;
+use crate::Real;
+
+/// `cos θ_k`, `sin θ_k` and `d_k` of every link at `q` (`θ_k = θ0_k + q_k`, `d_k = d0_k`
+/// for a revolute joint; `θ_k = θ0_k`, `d_k = d0_k + q_k` for a prismatic one), the sines
+/// and cosines eight joints at a time ([`sin_cos_slice`]).
+pub(crate) fn link_angles<T: Real>(
+    joints: &[Joint<T>],
+    q: &[T],
+    cos: &mut [T],
+    sin: &mut [T],
+    d: &mut [T],
+) {
+    const CHUNK: usize = 8;
+    let n = joints.len();
+    for start in (0..n).step_by(CHUNK) {
+        let len = CHUNK.min(n - start);
+        let mut theta = [T::zero(); CHUNK];
+        for l in 0..len {
+            let (j, ql) = (&joints[start + l], q[start + l]);
+            (theta[l], d[start + l]) = match j.kind {
+                JointKind::Revolute => (j.dh.theta0 + ql, j.dh.d0),
+                JointKind::Prismatic => (j.dh.theta0, j.dh.d0 + ql),
+            };
+        }
+        let (mut s, mut c) = ([T::zero(); CHUNK], [T::zero(); CHUNK]);
+        sin_cos_slice(&theta[..len], &mut s, &mut c);
+        sin[start..start + len].copy_from_slice(&s[..len]);
+        cos[start..start + len].copy_from_slice(&c[..len]);
+    }
+}
+
+/// A motion `[v; ω]` in link `k − 1`'s frame, expressed in link `k`'s: through `Rx(α)ᵀ`,
+/// the shift `Tx(a)` (`v += ω × a x̂`), `Rz(θ)ᵀ` and the shift `Tz(d)` (`v += ω × d ẑ`).
+#[inline(always)]
+pub(crate) fn motion_down<T: Real>(m: &mut [T; 6], dh: &DhLink<T>, (ct, st): (T, T), d: T) {
+    let [vx, vy, vz, wx, wy, wz] = *m;
+    // Rx(α)ᵀ
+    let (c, s) = (dh.cos_alpha, dh.sin_alpha);
+    let (vy, vz) = (c * vy + s * vz, c * vz - s * vy);
+    let (wy, wz) = (c * wy + s * wz, c * wz - s * wy);
+    // Tx(a): ω × a x̂ = a (0, ω_z, −ω_y)
+    let a = dh.a;
+    let (vy, vz) = (vy + a * wz, vz - a * wy);
+    // Rz(θ)ᵀ
+    let (vx, vy) = (ct * vx + st * vy, ct * vy - st * vx);
+    let (wx, wy) = (ct * wx + st * wy, ct * wy - st * wx);
+    // Tz(d): ω × d ẑ = d (ω_y, −ω_x, 0)
+    let (vx, vy) = (vx + d * wy, vy - d * wx);
+    *m = [vx, vy, vz, wx, wy, wz];
+}
+
+/// A wrench `[f; n]` (moment about the frame origin) carried from link `k`'s DH frame to
+/// link `k − 1`'s: `n += t × f` for the shifts, `(f, n) ← (R f, R n)` for the rotations
+/// (the transpose of [`motion_down`]: power `fᵀ m` is the same in both frames).
+#[inline(always)]
+pub(crate) fn wrench_up<T: Real>(w: &mut [T; 6], dh: &DhLink<T>, (ct, st): (T, T), d: T) {
+    let [fx, fy, fz, nx, ny, nz] = *w;
+    // Tz(d): t × f = d (−f_y, f_x, 0)
+    let (nx, ny) = (nx - d * fy, ny + d * fx);
+    // Rz(θ)
+    let (fx, fy) = (ct * fx - st * fy, st * fx + ct * fy);
+    let (nx, ny) = (ct * nx - st * ny, st * nx + ct * ny);
+    // Tx(a): t × f = a (0, −f_z, f_y)
+    let a = dh.a;
+    let (ny, nz) = (ny - a * fz, nz + a * fy);
+    // Rx(α)
+    let (c, s) = (dh.cos_alpha, dh.sin_alpha);
+    let (fy, fz) = (c * fy - s * fz, s * fy + c * fz);
+    let (ny, nz) = (c * ny - s * nz, s * ny + c * nz);
+    *w = [fx, fy, fz, nx, ny, nz];
+}
+
+/// `S_kᵀ w`: the moment about `z` (revolute) or the force along `z` (prismatic).
+#[inline(always)]
+pub(crate) fn project<T: Real>(kind: JointKind, w: &[T; 6]) -> T {
+    match kind {
+        JointKind::Revolute => w[5],
+        JointKind::Prismatic => w[2],
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::model::Model;
+    use crate::rng::SplitMix64;
+    use crate::spatial::{inertia::Inertia, rotation::rpy_to_matrix, se3::SE3};
+    use crate::ChainBuilder;
+    use nalgebra::{Matrix3, Vector3};
+
+    /// A random chain: revolute and prismatic joints, coordinate and general axes, random
+    /// placements, some pairs of axes parallel or intersecting.
+    pub(crate) fn chain(rng: &mut SplitMix64, n: usize) -> Model<f64> {
+        let mut u = |lo: f64, hi: f64| rng.uniform(lo, hi);
+        let mut b = ChainBuilder::<f64>::new().name("random");
+        for i in 0..n {
+            let kind = if u(0.0, 1.0) < 0.8 {
+                JointKind::Revolute
+            } else {
+                JointKind::Prismatic
+            };
+            let axis = match (u(0.0, 4.0)) as u32 {
+                0 => Vector3::x(),
+                1 => -Vector3::y(),
+                2 => Vector3::z(),
+                _ => Vector3::new(u(-1.0, 1.0), u(-1.0, 1.0), u(0.1, 1.0)),
+            };
+            let rotation = match (u(0.0, 3.0)) as u32 {
+                0 => Matrix3::identity(), // axes parallel to the previous one's
+                _ => rpy_to_matrix(u(-3.0, 3.0), u(-1.5, 1.5), u(-3.0, 3.0)),
+            };
+            let offset = if u(0.0, 1.0) < 0.2 {
+                Vector3::zeros() // intersecting axes
+            } else {
+                Vector3::new(u(-0.3, 0.3), u(-0.3, 0.3), u(-0.3, 0.3))
+            };
+            b = b.joint(
+                &alloc::format!("j{i}"),
+                kind,
+                SE3::new(rotation, offset),
+                axis,
+            );
+            let c = Vector3::new(u(-0.2, 0.2), u(-0.2, 0.2), u(-0.2, 0.2));
+            let d = Matrix3::from_diagonal(&Vector3::new(u(0.01, 0.1), u(0.01, 0.1), u(0.01, 0.1)));
+            let r = rpy_to_matrix(u(-3.0, 3.0), u(-1.5, 1.5), u(-3.0, 3.0));
+            b = b.body(
+                &alloc::format!("l{i}"),
+                Inertia::new(u(0.5, 3.0), c, r * d * r.transpose()),
+            );
+        }
+        b.build().expect("a valid chain")
+    }
+
+    /// The built-in arms, then `count` random chains of 1 to 9 joints; and how many are
+    /// built in.
+    pub(crate) fn models_with_random_chains(
+        rng: &mut SplitMix64,
+        count: usize,
+    ) -> (alloc::vec::Vec<Model<f64>>, usize) {
+        let mut models: alloc::vec::Vec<Model<f64>> = crate::robots::CATALOGUE
+            .iter()
+            .filter_map(|e| crate::robots::by_name::<f64, crate::Heap>(e.name, &[]))
+            .map(|m| m.expect("a built-in model"))
+            .collect();
+        let built_in = models.len();
+        for k in 0..count {
+            models.push(chain(rng, 1 + k % 9));
+        }
+        (models, built_in)
+    }
+
+    /// `wrench_up` is the transpose of `motion_down`: the power `wᵀ m` of a wrench on a
+    /// motion is the same in both frames, for random links, angles, motions and wrenches.
+    #[test]
+    fn wrench_up_is_the_dual_of_motion_down() {
+        let mut rng = SplitMix64::new(3);
+        for _ in 0..1000 {
+            let mut u = || rng.uniform(-2.0, 2.0);
+            let alpha: f64 = u();
+            let theta: f64 = u();
+            let dh = DhLink {
+                valid: true,
+                cos_alpha: alpha.cos(),
+                sin_alpha: alpha.sin(),
+                a: u(),
+                ..DhLink::default()
+            };
+            let d = u();
+            let m_prev: [f64; 6] = core::array::from_fn(|_| u());
+            let w_here: [f64; 6] = core::array::from_fn(|_| u());
+            let (mut m, mut w) = (m_prev, w_here);
+            motion_down(&mut m, &dh, (theta.cos(), theta.sin()), d);
+            wrench_up(&mut w, &dh, (theta.cos(), theta.sin()), d);
+            let power =
+                |a: &[f64; 6], b: &[f64; 6]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+            let (here, prev) = (power(&w_here, &m), power(&w, &m_prev));
+            assert!(
+                (here - prev).abs() < 1e-12 * (1.0 + here.abs()),
+                "{here} vs {prev}"
+            );
+        }
+    }
+}
