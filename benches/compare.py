@@ -15,7 +15,8 @@ the mean time per call of one loop over all states.
   and states per second, the median of 11 calls in a row (the first call of each round,
   which may find the other core asleep, is recorded as ``batch_cold``); against Pinocchio's per-state loop and against limbkin's
   single-thread Rust time for the same algorithm (the ``timings`` binary of
-  ``make bench-cpp``, same URDF, run here unless ``--no-rust``). Targets: FK + Jacobian
+  ``make bench-cpp``, same URDF, kept loaded in ``--serve`` mode and timed on as many
+  states right after the batches of each round, unless ``--no-rust``). Targets: FK + Jacobian
   ≥ 10 M states/s; batched rnea, aba, mass_matrix ≤ 0.6 × single-thread Rust per state.
 
 Prints the tables and writes ``benches/results/latest.json`` (machine, versions, every
@@ -84,16 +85,40 @@ def batch_call_time(fn: Loop, calls: int) -> float:
     return statistics.median(times)
 
 
-def rust_timings(urdf: Path, tip: str, base: Optional[str]) -> Dict[str, float]:
-    """µs per call of limbkin's single-thread Rust (``timings`` binary); {} if unavailable."""
-    cmd = ["cargo", "run", "--release", "-q", "-p", "limbkin-benches", "--bin", "timings", "--",
-           str(urdf), tip] + ([base] if base else []) + ["--states", "100000"]
+class RustServer:
+    """limbkin's single-thread Rust (the ``timings`` binary of ``make bench-cpp``, same URDF)
+    in ``--serve`` mode: ``time(NAME, count)`` is its µs per call of NAME over ``count`` of
+    its own 100,000 random states (the next ones each time). Timed between the batches of
+    the same round, so that a batch and its reference see the same machine (a shared VM's
+    speed drifts by 2x over tenths of a second)."""
+
+    def __init__(self, urdf: Path, tip: str, base: Optional[str]) -> None:
+        subprocess.run(["cargo", "build", "--release", "-q", "-p", "limbkin-benches", "--bin", "timings"],
+                       cwd=ROOT, check=True, timeout=900)
+        args = [str(urdf), tip] + ([base] if base else []) + ["--states", "100000", "--serve"]
+        self.proc = subprocess.Popen([str(ROOT / "target" / "release" / "timings"), *args],
+                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        self.k0 = 0
+
+    def time(self, name: str, count: int) -> float:
+        assert self.proc.stdin is not None and self.proc.stdout is not None
+        self.proc.stdin.write(f"{name} {self.k0} {count}\n")
+        self.proc.stdin.flush()
+        self.k0 = (self.k0 + count) % 100_000
+        return float(self.proc.stdout.readline())
+
+    def close(self) -> None:
+        if self.proc.stdin:
+            self.proc.stdin.close()
+        self.proc.wait(timeout=30)
+
+
+def rust_server(urdf: Path, tip: str, base: Optional[str]) -> Optional[RustServer]:
     try:
-        out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=True, timeout=900).stdout
+        return RustServer(urdf, tip, base)
     except (OSError, subprocess.SubprocessError) as e:
         print(f"(no single-thread Rust reference: {e})")
-        return {}
-    return {name: float(us) for name, us in (line.split() for line in out.splitlines() if line.strip())}
+        return None
 
 
 class Case:
@@ -273,7 +298,7 @@ def main() -> None:
     }
     for rid in ROBOTS:
         cases, (urdf, tip, base), info, fused = robot_cases(rid, n, batch)
-        rust = {} if args.no_rust else rust_timings(urdf, tip, base)
+        server = None if args.no_rust else rust_server(urdf, tip, base)
         samples: Dict[Tuple[str, str], List[float]] = {}
         for c in cases:  # warm-up round, not counted (first-call costs, caches, page faults)
             for fn in (c.pin_loop, c.lk_single, c.lk_out, c.dyn_loop, c.lk_batch, c.lk_batch_out):
@@ -281,13 +306,26 @@ def main() -> None:
                     fn()
         for _ in range(rounds):
             for c in cases:
+                t: Dict[str, float] = {}
                 for kind, fn, calls in [("pin", c.pin_loop, n), ("single", c.lk_single, n), ("out", c.lk_out, n),
                                         ("dynibo", c.dyn_loop, n), ("batch_cold", c.lk_batch, batch),
                                         ("batch", c.lk_batch, batch), ("batch_out", c.lk_batch_out, batch)]:
                     if fn is not None:
                         timer = batch_call_time if kind in ("batch", "batch_out") else mean_call_time
-                        samples.setdefault((c.name, kind), []).append(timer(fn, calls))
+                        t[kind] = timer(fn, calls)
+                        samples.setdefault((c.name, kind), []).append(t[kind])
+                if server is not None and c.rust:
+                    t["rust"] = server.time(c.rust, batch)
+                    samples.setdefault((c.name, "rust"), []).append(t["rust"])
+                # the ratios of each round (its loops and batches ran back to back)
+                samples.setdefault((c.name, "ratio"), []).append(t["single"] / t["pin"])
+                samples.setdefault((c.name, "ratio_out"), []).append(t["out"] / t["pin"])
+                if "rust" in t:
+                    b = min(t["batch"], t["batch_out"])
+                    samples.setdefault((c.name, "vs_rust"), []).append(b / t["rust"])
             samples.setdefault(("fk_jacobian", "batch"), []).append(batch_call_time(fused, batch))
+        if server is not None:
+            server.close()
         med = {k: statistics.median(v) for k, v in samples.items()}
         rows = {}
         print(f"\n{rid} ({info['dof']} joints, tip {tip})")
@@ -298,17 +336,18 @@ def main() -> None:
         for c in cases:
             p, s, o = med[(c.name, "pin")], med[(c.name, "single")], med[(c.name, "out")]
             b = min(med[(c.name, "batch")], med[(c.name, "batch_out")])
-            r = rust.get(c.rust) if c.rust else None
+            r, vr = med.get((c.name, "rust")), med.get((c.name, "vs_rust"))
             dy = med.get((c.name, "dynibo"))
+            ratio, ratio_out = med[(c.name, "ratio")], med[(c.name, "ratio_out")]
             rows[c.name] = {"pinocchio_us": p, "limbkin_us": s, "limbkin_out_us": o, "dynibo_us": dy,
-                            "ratio": s / p, "ratio_out": o / p, "batch_us_per_state": med[(c.name, "batch")],
+                            "ratio": ratio, "ratio_out": ratio_out, "batch_us_per_state": med[(c.name, "batch")],
                             "batch_out_us_per_state": med[(c.name, "batch_out")],
                             "batch_cold_us_per_state": med[(c.name, "batch_cold")], "rust_single_thread_us": r,
-                            "batch_vs_rust": b / r if r else None}
-            print(f"{c.name:<18} {p:>7.3f} {s:>8.3f} {s / p:>6.2f} {o:>7.3f} {o / p:>6.2f}"
+                            "batch_vs_rust": vr}
+            print(f"{c.name:<18} {p:>7.3f} {s:>8.3f} {ratio:>6.2f} {o:>7.3f} {ratio_out:>6.2f}"
                   + (f" {dy:>7.3f}" if dynibo and dy else (f" {'':>7}" if dynibo else ""))
                   + f" | {b:>11.4f} {1 / b:>10.2f} {b / p:>6.3f} "
-                  + (f"{r:>10.3f} {b / r:>7.2f}" if r else f"{'':>10} {'':>7}")
+                  + (f"{r:>10.3f} {vr:>7.2f}" if r and vr else f"{'':>10} {'':>7}")
                   + f" {med[(c.name, 'batch_cold')]:>7.4f}")
         fkj = min(med[("fk", "batch")], med[("fk", "batch_out")]) + min(
             med[("jacobian", "batch")], med[("jacobian", "batch_out")])
@@ -317,7 +356,8 @@ def main() -> None:
               f"fused fk_jacobian {fused:.4f} µs = {1 / fused:.2f} M states/s (target ≥ 10)")
         report["robots"][rid] = {**info, "algorithms": rows, "fk_plus_jacobian_batch_M_states_per_s": 1 / fkj,
                                  "fk_jacobian_fused_batch_M_states_per_s": 1 / fused,
-                                 "rust_single_thread_us": rust}
+                                 "rust_single_thread_us": {c.rust: med[(c.name, "rust")] for c in cases
+                                                           if (c.name, "rust") in med}}
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(report, indent=1) + "\n")
     print(f"\nwrote {args.json}")

@@ -491,6 +491,44 @@ def test_single_state_fast_path_equals_the_general_path(panda: Robot, method: st
     assert np.array_equal(as_f32, again)
 
 
+@pytest.mark.parametrize("method", METHODS)
+def test_single_state_results_are_ordinary_arrays_freed_with_them(panda: Robot, method: str) -> None:
+    """A single state's result is a fresh C-contiguous, aligned, writeable float64 array of
+    its own memory (held by a capsule, its ``base``: not shared with any other result or
+    input), and that memory goes back to Python's allocator with the array: 2,000 results
+    made and dropped leave nothing allocated (tracemalloc traces PyMem_Malloc)."""
+    import tracemalloc
+
+    s = pick(states(panda, 1, seed=12), 0)
+    a, b = compute(panda, method, s), compute(panda, method, s)
+    if item_shape(panda, method) == ():
+        return  # a Python float
+    for x in (a, b):
+        assert x.flags.c_contiguous and x.flags.aligned and x.flags.writeable
+        assert x.ctypes.data % 16 == 0
+    assert not np.shares_memory(a, b) and not any(np.shares_memory(a, v) for v in s.values())
+    want = a.copy()
+    b[...] = 0.0  # writing one result changes no other
+    assert np.array_equal(a, want)
+    # positional calls (no argument tuple, whose free list would keep 2,000 of them)
+    f, args = getattr(panda, method), [s[name] for name in BATCHED[method]["inputs"]]
+    call = {1: lambda: f(args[0]), 2: lambda: f(args[0], args[1]),
+            3: lambda: f(args[0], args[1], args[2])}[len(args)]  # fmt: skip
+    call()  # warm: any one-time allocation happens here
+    tracemalloc.start()
+    try:
+        before = tracemalloc.take_snapshot()
+        kept = [call() for _ in range(2000)]
+        held = sum(st.size for st in tracemalloc.take_snapshot().compare_to(before, "filename"))
+        del kept
+        stats = tracemalloc.take_snapshot().compare_to(before, "traceback")
+        after = sum(st.size for st in stats)
+    finally:
+        tracemalloc.stop()
+    assert held >= 2000 * want.nbytes, held  # the results' data is traced while kept ...
+    assert after < 4096, [(st.size, st.traceback.format()) for st in stats[:3]]  # ... and freed
+
+
 # -------------------------------------------------------------------- configurations
 
 

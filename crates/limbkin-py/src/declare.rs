@@ -58,8 +58,8 @@
 
 use crate::batch::run;
 use crate::convert::{
-    batched_shape, check_finite, output, overlaps, plain_output, plain_vector, uninit_output,
-    vectors, vectors_like, writable,
+    batched_shape, check_finite, output, overlaps, plain_output, plain_vector, small_output,
+    uninit_output, vectors, vectors_like, writable,
 };
 use crate::errors::IntoPy;
 use crate::robot::{reference, Robot, Wrenches};
@@ -457,7 +457,7 @@ impl RowValue for &[SE3<f64>] {
 
 /// A column-major `rows × cols` matrix into `out`, row-major: column by column from the
 /// contiguous storage (no index checks per entry against the matrix's dimensions).
-fn write_row_major(col_major: &[f64], rows: usize, cols: usize, out: &mut [f64]) {
+pub(crate) fn write_row_major(col_major: &[f64], rows: usize, cols: usize, out: &mut [f64]) {
     let out = &mut out[..rows * cols];
     for (c, column) in col_major.chunks_exact(rows).enumerate() {
         for (r, &x) in column.iter().enumerate() {
@@ -611,7 +611,7 @@ impl Robot {
             }
         }
         let result = match out {
-            None => uninit_output(py, item),
+            None => small_output(py, item)?,
             Some(o) => match plain_output(o, item) {
                 Some(a) => a,
                 None => return Ok(None),

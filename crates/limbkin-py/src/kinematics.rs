@@ -3,7 +3,7 @@
 
 use crate::batch::run2;
 use crate::convert::{batched_shape, uninit_output, vectors};
-use crate::declare::{write_pose, Array, ParseOption};
+use crate::declare::{write_pose, write_row_major, Array, ParseOption};
 use crate::robot::Robot;
 use limbkin_core::algo::jacobian::frame_jacobian;
 use limbkin_core::FrameId;
@@ -44,11 +44,7 @@ impl Robot {
                 |model, ws, i, pose, jac| {
                     let jacobian =
                         frame_jacobian(model, ws, &qs[i * dof..(i + 1) * dof], frame, reference)?;
-                    for r in 0..6 {
-                        for c in 0..dof {
-                            jac[r * dof + c] = jacobian[(r, c)];
-                        }
-                    }
+                    write_row_major(jacobian.as_slice(), 6, dof, jac);
                     write_pose(&ws.kin.o_m_f[frame.0], pose);
                     Ok(())
                 },
