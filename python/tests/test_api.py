@@ -494,9 +494,9 @@ def test_single_state_fast_path_equals_the_general_path(panda: Robot, method: st
 @pytest.mark.parametrize("method", METHODS)
 def test_single_state_results_are_ordinary_arrays_freed_with_them(panda: Robot, method: str) -> None:
     """A single state's result is a fresh C-contiguous, aligned, writeable float64 array of
-    its own memory (held by a capsule, its ``base``: not shared with any other result or
-    input), and that memory goes back to Python's allocator with the array: 2,000 results
-    made and dropped leave nothing allocated (tracemalloc traces PyMem_Malloc)."""
+    its own memory (not shared with any other result or input), and that memory goes back
+    with the array: 2,000 results made and dropped leave nothing allocated (tracemalloc
+    traces numpy's data allocations)."""
     import tracemalloc
 
     s = pick(states(panda, 1, seed=12), 0)

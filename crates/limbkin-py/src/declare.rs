@@ -58,8 +58,8 @@
 
 use crate::batch::run;
 use crate::convert::{
-    batched_shape, check_finite, output, overlaps, plain_output, plain_vector, small_output,
-    uninit_output, vectors, vectors_like, writable,
+    batched_shape, check_finite, output, overlaps, plain_output, plain_vector, uninit_output,
+    vectors, vectors_like, writable,
 };
 use crate::errors::IntoPy;
 use crate::robot::{reference, Robot, Wrenches};
@@ -611,7 +611,7 @@ impl Robot {
             }
         }
         let result = match out {
-            None => small_output(py, item)?,
+            None => uninit_output(py, item),
             Some(o) => match plain_output(o, item) {
                 Some(a) => a,
                 None => return Ok(None),
