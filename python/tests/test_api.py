@@ -381,11 +381,15 @@ def test_fk_of_100000_panda_configurations(panda: Robot) -> None:
     assert panda.fk(q, out=out) is out
     assert np.array_equal(out, poses)
     np.testing.assert_array_equal(poses[:, 3], np.broadcast_to([0.0, 0.0, 0.0, 1.0], (n, 4)))
-    # fk_all's joint frames are the URDF child links (joint frame = child link frame)
+    # fk_all's joint frames are the URDF child links (joint frame = child link frame); fk
+    # runs the chain in the links' DH frames and fk_all in the joint frames, so they agree
+    # to rounding, not bit for bit
     all_poses = panda.fk_all(q[:300])
     np.testing.assert_array_equal(all_poses[:, 0], np.broadcast_to(np.eye(4), (300, 4, 4)))
     for i in range(1, 8):
-        assert np.array_equal(all_poses[:, i], panda.fk(q[:300], frame=f"panda_link{i}")), i
+        link = panda.fk(q[:300], frame=f"panda_link{i}")
+        assert np.abs(all_poses[:, i] - link).max() < 1e-14, i
+        np.testing.assert_array_equal(link[:, 3], np.broadcast_to([0.0, 0.0, 0.0, 1.0], (300, 4)))
 
 
 # ---------------------------------------------------------------------------- out=

@@ -211,7 +211,7 @@ def leg(side: _Side = "right", mass: float = 75.0, height: float = 1.75, sex: _S
     >>> right = leg(mass=75.0, height=1.75)
     >>> right.joint_names
     ['hip_flexion', 'hip_abduction', 'hip_rotation', 'knee_flexion', 'ankle_dorsiflexion', 'subtalar_inversion']
-    >>> np.round(right.fk(np.zeros(6), frame="ankle")[:3, 3], 4)  # -(thigh + shank)
+    >>> np.round(right.fk(np.zeros(6), frame="ankle")[:3, 3], 4) + 0.0  # -(thigh + shank); + 0.0: no "-0."
     array([ 0.   ,  0.   , -0.867])
     """
     side_name = choice(side, "side", ("right", "left"))

@@ -14,8 +14,11 @@ use crate::spatial::sincos::sin_cos_slice;
 use crate::Real;
 
 /// `cos θ_k`, `sin θ_k` and `d_k` of every link at `q` (`θ_k = θ0_k + q_k`, `d_k = d0_k`
-/// for a revolute joint; `θ_k = θ0_k`, `d_k = d0_k + q_k` for a prismatic one), the sines
-/// and cosines eight joints at a time ([`sin_cos_slice`]).
+/// for a revolute joint; `θ_k = θ0_k`, `d_k = d0_k + q_k` for a prismatic one): the sines
+/// and cosines of `q` eight joints at a time ([`sin_cos_slice`], read straight from `q`),
+/// then turned by `θ0_k` (`cos(q + θ0) = cos q cos θ0 − sin q sin θ0`, …). Adding `θ0` to
+/// the angles first would write them lane by lane for the kernel to load in pairs, a
+/// store-forwarding stall per pair.
 pub(crate) fn link_angles<T: Real>(
     joints: &[Joint<T>],
     q: &[T],
@@ -24,22 +27,54 @@ pub(crate) fn link_angles<T: Real>(
     d: &mut [T],
 ) {
     const CHUNK: usize = 8;
-    let n = joints.len();
-    for start in (0..n).step_by(CHUNK) {
-        let len = CHUNK.min(n - start);
-        let mut theta = [T::zero(); CHUNK];
-        for l in 0..len {
-            let (j, ql) = (&joints[start + l], q[start + l]);
-            (theta[l], d[start + l]) = match j.kind {
-                JointKind::Revolute => (j.dh.theta0 + ql, j.dh.d0),
-                JointKind::Prismatic => (j.dh.theta0, j.dh.d0 + ql),
+    for (k, (chunk, q)) in joints.chunks(CHUNK).zip(q.chunks(CHUNK)).enumerate() {
+        let (mut s, mut c) = ([T::zero(); CHUNK], [T::zero(); CHUNK]);
+        sin_cos_slice(q, &mut s, &mut c);
+        for (l, j) in chunk.iter().enumerate() {
+            let i = k * CHUNK + l;
+            let (c0, s0) = (j.dh.cos_theta0, j.dh.sin_theta0);
+            (cos[i], sin[i], d[i]) = match j.kind {
+                JointKind::Revolute => (c[l] * c0 - s[l] * s0, s[l] * c0 + c[l] * s0, j.dh.d0),
+                JointKind::Prismatic => (c0, s0, j.dh.d0 + q[l]),
             };
         }
-        let (mut s, mut c) = ([T::zero(); CHUNK], [T::zero(); CHUNK]);
-        sin_cos_slice(&theta[..len], &mut s, &mut c);
-        sin[start..start + len].copy_from_slice(&s[..len]);
-        cos[start..start + len].copy_from_slice(&c[..len]);
     }
+}
+
+/// The poses of the DH frames in the base frame, `F_k = F_{k-1} · Rx(α_k) Tx(a_k) Rz(θ_k)
+/// Tz(d_k)` from `F_0` (the first link's `base_frame`), for `k = 1..=joints.len()`: each
+/// step mixes two columns of the rotation and moves the origin along one, `visit(k − 1,
+/// R_k, o_k)` sees each, and the last is returned (rotation columns `r[c]`, origin).
+#[inline(always)]
+pub(crate) fn dh_chain<T: Real>(
+    joints: &[Joint<T>],
+    (cos, sin, d): (&[T], &[T], &[T]),
+    mut visit: impl FnMut(usize, &[[T; 3]; 3], &[T; 3]),
+) -> ([[T; 3]; 3], [T; 3]) {
+    let base = &joints[0].dh.base_frame;
+    let m = &base.rotation;
+    let mut r: [[T; 3]; 3] = core::array::from_fn(|c| [m[(0, c)], m[(1, c)], m[(2, c)]]);
+    let t = &base.translation;
+    let mut p = [t.x, t.y, t.z];
+    for (k, joint) in joints.iter().enumerate() {
+        let dh = &joint.dh;
+        if k > 0 {
+            // · Rx(α): (r1, r2) ← (c r1 + s r2, c r2 − s r1); · Tx(a): o += a r0
+            let (c, s, a) = (dh.cos_alpha, dh.sin_alpha, dh.a);
+            let (r1, r2) = (r[1], r[2]);
+            r[1] = core::array::from_fn(|i| c * r1[i] + s * r2[i]);
+            r[2] = core::array::from_fn(|i| c * r2[i] - s * r1[i]);
+            p = core::array::from_fn(|i| p[i] + a * r[0][i]);
+        }
+        // · Rz(θ): (r0, r1) ← (c r0 + s r1, c r1 − s r0); · Tz(d): o += d r2
+        let (c, s) = (cos[k], sin[k]);
+        let (r0, r1) = (r[0], r[1]);
+        r[0] = core::array::from_fn(|i| c * r0[i] + s * r1[i]);
+        r[1] = core::array::from_fn(|i| c * r1[i] - s * r0[i]);
+        p = core::array::from_fn(|i| p[i] + d[k] * r[2][i]);
+        visit(k, &r, &p);
+    }
+    (r, p)
 }
 
 /// A motion `[v; ω]` in link `k − 1`'s frame, expressed in link `k`'s: through `Rx(α)ᵀ`,

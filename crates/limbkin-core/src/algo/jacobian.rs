@@ -9,6 +9,7 @@
 
 use crate::error::{check_state, check_vector, Error, Result};
 use crate::model::frame::FrameId;
+use crate::model::joint::JointKind;
 use crate::model::{Model, Reference};
 use crate::spatial::{motion::Motion, rotation::matrix_to_rpy, se3::SE3};
 use crate::storage::{JacobianBuf, Storage};
@@ -93,7 +94,11 @@ pub fn joint_jacobians<T: Real, S: Storage>(
 }
 
 /// The 6 × dof Jacobian of `frame` in `reference`, rows `[vx vy vz ωx ωy ωz]`; columns
-/// of joints that do not move the frame are zero. Writes `ws.jac.jacobian` and returns it.
+/// of joints that do not move the frame are zero. Writes `ws.jac.jacobian` (and the frame's
+/// pose `ws.kin.o_m_f[frame]`, the WORLD columns `ws.jac.world_jacobian`) and returns it.
+/// With the model's DH frames (the usual case) the poses come from the chain in those
+/// (`z` is the joint axis, the origin on it), and the joint poses of `ws.kin` are not
+/// written.
 ///
 /// # Example: the lecture's planar 2R arm, `l1 = l2 = 1`, at `q = (0, 0)`
 /// ```
@@ -113,10 +118,64 @@ pub fn frame_jacobian<'w, T: Real, S: Storage>(
     frame: FrameId,
     reference: Reference,
 ) -> Result<&'w S::Jacobian<T>> {
-    model.frame(frame)?;
+    let parent = model.frame(frame)?.parent;
     check_state(model, ws, q)?;
-    frame_jacobian_unchecked(model, &mut ws.kin, &mut ws.jac, q, frame, reference);
+    let o_m_f = columns_and_pose(model, ws, q, frame);
+    let jac = &mut ws.jac;
+    for i in 0..parent {
+        let m = express(&o_m_f, &column(&jac.world_jacobian, i), reference);
+        set_column(&mut jac.jacobian, i, &m);
+    }
+    zero_columns(&mut jac.jacobian, parent);
     Ok(&ws.jac.jacobian)
+}
+
+/// The WORLD columns of the joints that move `frame` (into `ws.jac.world_jacobian`) and
+/// the frame's pose (also into `ws.kin.o_m_f[frame]`), on checked inputs. With the model's
+/// DH frames, from the chain in those: joint `k`'s column is `[o_k × z_k; z_k]` (revolute)
+/// or `[z_k; 0]` (prismatic) from `F_k`'s origin and `z` axis, the joint poses of `ws.kin`
+/// are not written; otherwise from forward kinematics.
+#[inline(always)]
+fn columns_and_pose<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &mut Workspace<T, S>,
+    q: &[T],
+    frame: FrameId,
+) -> SE3<T> {
+    use crate::algo::dh_steps::{dh_chain, link_angles};
+    use crate::storage::VectorBuf;
+    let f = &model.frames()[frame.0];
+    let parent = f.parent;
+    let o_m_f = if parent > 0 && model.joints().iter().all(|j| j.dh.valid) {
+        let joints = &model.joints()[..parent];
+        let dh = &mut ws.crba;
+        let (cos, sin, d) = (
+            &mut dh.dh_cos.as_mut_slice()[..parent],
+            &mut dh.dh_sin.as_mut_slice()[..parent],
+            &mut dh.dh_d.as_mut_slice()[..parent],
+        );
+        link_angles(joints, &q[..parent], cos, sin, d);
+        let world = &mut ws.jac.world_jacobian;
+        let (r, p) = dh_chain(joints, (cos, sin, d), |k, r, o| {
+            let z = Vector3::new(r[2][0], r[2][1], r[2][2]);
+            let s = match joints[k].kind {
+                JointKind::Revolute => Motion::new(Vector3::new(o[0], o[1], o[2]).cross(&z), z),
+                JointKind::Prismatic => Motion::new(z, Vector3::zeros()),
+            };
+            set_column(world, k, &s);
+        });
+        let last = SE3::new(
+            nalgebra::Matrix3::from_fn(|i, c| r[c][i]),
+            Vector3::new(p[0], p[1], p[2]),
+        );
+        last.compose(&joints[parent - 1].dh.joint_in_dh.compose(&f.placement))
+    } else {
+        forward_kinematics_unchecked(model, &mut ws.kin, q);
+        world_columns(model, &ws.kin, &mut ws.jac, parent);
+        ws.kin.o_m_i[parent].compose(&f.placement)
+    };
+    ws.kin.o_m_f[frame.0] = o_m_f;
+    o_m_f
 }
 
 /// [`frame_jacobian`] on checked inputs, into `jac.jacobian` (and `kin.o_m_f[frame]`).
@@ -173,9 +232,8 @@ pub fn frame_jacobian_time_variation<'w, T: Real, S: Storage>(
     let parent = model.frame(frame)?.parent;
     check_state(model, ws, q)?;
     check_vector("qd", qd, model.dof())?;
-    let (kin, jac) = (&mut ws.kin, &mut ws.jac);
-    forward_kinematics_unchecked(model, kin, q);
-    world_columns(model, kin, jac, parent);
+    let o_m_f = columns_and_pose(model, ws, q, frame);
+    let jac = &mut ws.jac;
     let mut ov = Motion::zero();
     for i in 0..parent {
         let j = column(&jac.world_jacobian, i);
@@ -183,8 +241,6 @@ pub fn frame_jacobian_time_variation<'w, T: Real, S: Storage>(
         jac.ov[i + 1] = ov;
         set_column(&mut jac.world_jacobian_dot, i, &ov.cross_motion(&j));
     }
-    let o_m_f = kin.o_m_i[parent].compose(&model.frames()[frame.0].placement);
-    kin.o_m_f[frame.0] = o_m_f;
     let ov_f = jac.ov[parent];
     let p_f = o_m_f.translation;
     let p_f_dot = ov_f.linear + ov_f.angular.cross(&p_f);
@@ -256,4 +312,75 @@ pub fn frame_velocity<T: Real, S: Storage>(
         m += column(j, i).scale(*qdi);
     }
     Ok(m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algo::dh_steps::tests::models_with_random_chains;
+    use crate::algo::kinematics::{forward_kinematics, frame_placement};
+    use crate::rng::SplitMix64;
+
+    /// The poses and Jacobians from the chain in DH frames against forward kinematics in
+    /// the joint frames (general placements and axes: an independent formulation), for
+    /// every frame of the built-in arms and of 300 random chains, in every reference; and
+    /// J̇'s Jacobian is the Jacobian's, bit for bit.
+    #[test]
+    fn dh_frames_give_the_poses_and_jacobians_of_forward_kinematics() {
+        let mut rng = SplitMix64::new(5);
+        let (models, built_in) = models_with_random_chains(&mut rng, 300);
+        let mut with_dh = 0;
+        for (index, model) in models.iter().enumerate() {
+            let n = model.dof();
+            let mut ws = Workspace::new(model);
+            let dh = model.joints().iter().all(|j| j.dh.valid);
+            with_dh += usize::from(dh);
+            assert!(dh || index >= built_in, "{}: no DH frames", model.name());
+            for _ in 0..5 {
+                let q: alloc::vec::Vec<f64> = (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect();
+                let qd: alloc::vec::Vec<f64> = (0..n).map(|_| rng.uniform(-2.0, 2.0)).collect();
+                for f in 0..model.frames().len() {
+                    let frame = FrameId(f);
+                    let pose = frame_placement(model, &mut ws, &q, frame).unwrap();
+                    forward_kinematics(model, &mut ws, &q).unwrap();
+                    let want = ws.frame_placement(model, frame);
+                    let err = (pose.rotation - want.rotation).amax()
+                        + (pose.translation - want.translation).amax();
+                    assert!(err <= 1e-12, "{} frame {f}: pose {err:e}", model.name());
+                    for reference in [
+                        Reference::Local,
+                        Reference::LocalWorldAligned,
+                        Reference::World,
+                    ] {
+                        let j = frame_jacobian(model, &mut ws, &q, frame, reference)
+                            .unwrap()
+                            .clone();
+                        assert_eq!(ws.kin.o_m_f[f], pose, "{} frame {f}", model.name());
+                        frame_jacobian_unchecked(
+                            model,
+                            &mut ws.kin,
+                            &mut ws.jac,
+                            &q,
+                            frame,
+                            reference,
+                        );
+                        let err = (&j - &ws.jac.jacobian).amax();
+                        assert!(
+                            err <= 1e-12,
+                            "{} frame {f} {reference:?}: {err:e}",
+                            model.name()
+                        );
+                        frame_jacobian_time_variation(model, &mut ws, &q, &qd, frame, reference)
+                            .unwrap();
+                        assert_eq!(ws.jac.jacobian, j, "{} frame {f}", model.name());
+                    }
+                }
+            }
+        }
+        assert!(
+            with_dh >= models.len() * 9 / 10,
+            "{with_dh} of {}",
+            models.len()
+        );
+    }
 }

@@ -1,12 +1,13 @@
 //! Forward kinematics: `T_0^N = T_0^1 T_1^2 … T_{N-1}^N` (lecture notes, "Forward kinematic analysis").
 
+use super::dh_steps::{dh_chain, link_angles};
 use crate::error::{check_state, Result};
 use crate::model::frame::FrameId;
 use crate::model::Model;
 use crate::spatial::se3::SE3;
 use crate::spatial::sincos::sin_cos_slice;
 use crate::storage::Storage;
-use crate::workspace::{KinematicsData, Workspace};
+use crate::workspace::{CrbaData, KinematicsData, Workspace};
 use crate::Real;
 
 /// Fills `ws.kin.li_m_i` and `ws.kin.o_m_i`: `li_m_i = placement_i · X_J(q_i)`,
@@ -76,7 +77,9 @@ pub fn update_frame_placements<T: Real, S: Storage>(
     Ok(())
 }
 
-/// Forward kinematics, then the pose of one frame in the base frame.
+/// Forward kinematics, then the pose of one frame in the base frame. With the model's DH
+/// frames (`model::dh_frames`, the usual case) the chain runs in those and only
+/// `ws.kin.o_m_f[frame]` is written; the joint poses of `ws.kin` are [`forward_kinematics`]'s.
 ///
 /// # Example
 /// ```
@@ -96,6 +99,18 @@ pub fn frame_placement<T: Real, S: Storage>(
 ) -> Result<SE3<T>> {
     let f = model.frame(frame)?;
     check_state(model, ws, q)?;
+    if f.parent > 0 && model.joints().iter().all(|j| j.dh.valid) {
+        // the chain in the links' DH frames (two column mixes and two shifts per joint),
+        // then the frame from the last DH frame: F_n · (J_n in F_n) · placement
+        let pose = dh_pose_unchecked(model, &mut ws.crba, q, f.parent).compose(
+            &model.joints()[f.parent - 1]
+                .dh
+                .joint_in_dh
+                .compose(&f.placement),
+        );
+        ws.kin.o_m_f[frame.0] = pose;
+        return Ok(pose);
+    }
     let last = forward_kinematics_unchecked(model, &mut ws.kin, q);
     // the last joint's pose from registers (the tool frame hangs there), not reloaded
     let parent = if f.parent == model.dof() {
@@ -106,6 +121,29 @@ pub fn frame_placement<T: Real, S: Storage>(
     let pose = parent.compose(&f.placement);
     ws.kin.o_m_f[frame.0] = pose;
     Ok(pose)
+}
+
+/// `F_upto`, the DH frame of link `upto` (`1..=dof`), in the base frame at checked `q`
+/// (`dh_steps::dh_chain`; `ws`: the DH scratch, for the links' angles).
+pub(crate) fn dh_pose_unchecked<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &mut CrbaData<T, S>,
+    q: &[T],
+    upto: usize,
+) -> SE3<T> {
+    use crate::storage::VectorBuf;
+    let joints = &model.joints()[..upto];
+    let (cos, sin, d) = (
+        &mut ws.dh_cos.as_mut_slice()[..upto],
+        &mut ws.dh_sin.as_mut_slice()[..upto],
+        &mut ws.dh_d.as_mut_slice()[..upto],
+    );
+    link_angles(joints, &q[..upto], cos, sin, d);
+    let (r, p) = dh_chain(joints, (cos, sin, d), |_, _, _| {});
+    SE3::new(
+        nalgebra::Matrix3::from_fn(|i, c| r[c][i]),
+        nalgebra::Vector3::new(p[0], p[1], p[2]),
+    )
 }
 
 /// Forward kinematics and every frame's pose (`ws.kin.o_m_i`, `ws.kin.o_m_f`).

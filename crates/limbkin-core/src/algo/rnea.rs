@@ -121,7 +121,7 @@ fn rnea_dh_unchecked<T: Real, S: Storage>(
     let wrenches = ws.dh_wrench.as_mut_slice();
     let z = T::zero();
     // the base's acceleration −g, in F_0's axes
-    let g = joints[0].dh.base_rotation.tr_mul(model.gravity());
+    let g = joints[0].dh.base_frame.rotation.tr_mul(model.gravity());
     let (mut v, mut a) = ([z; 6], [-g.x, -g.y, -g.z, z, z, z]);
     for (k, joint) in joints.iter().enumerate() {
         let (dh, angles) = (&joint.dh, (cos[k], sin[k]));

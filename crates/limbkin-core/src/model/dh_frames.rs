@@ -41,13 +41,18 @@ pub(crate) struct DhLink<T: Real> {
     pub a: T,
     /// `θ0_k`: the angle about `z_k` from `x_{k-1}` to `x_k` at `q = 0`.
     pub theta0: T,
+    /// `cos θ0_k`, `sin θ0_k`.
+    pub cos_theta0: T,
+    pub sin_theta0: T,
     /// `d0_k`: the offset along `z_k` from `x_{k-1}` to `F_k`'s origin at `q = 0`.
     pub d0: T,
     /// The link's inertia about `F_k`'s origin, in `F_k`'s axes.
     pub body: OriginInertia<T>,
-    /// The first link only: `F_0`'s axes in base axes (gravity in `F_0` is `Rᵀ g`);
-    /// identity on the others.
-    pub base_rotation: Matrix3<T>,
+    /// The first link only: `F_0` in the base frame (gravity in `F_0` is `Rᵀ g`; the chain
+    /// of poses starts there); identity on the others.
+    pub base_frame: SE3<T>,
+    /// Joint `k`'s frame in `F_k` (constant: both are fixed to link `k`).
+    pub joint_in_dh: SE3<T>,
 }
 
 impl<T: Real> PartialEq for DhLink<T> {
@@ -64,9 +69,12 @@ impl<T: Real> Default for DhLink<T> {
             sin_alpha: T::zero(),
             a: T::zero(),
             theta0: T::zero(),
+            cos_theta0: T::one(),
+            sin_theta0: T::zero(),
             d0: T::zero(),
             body: OriginInertia::zero(),
-            base_rotation: Matrix3::identity(),
+            base_frame: SE3::identity(),
+            joint_in_dh: SE3::identity(),
         }
     }
 }
@@ -185,7 +193,7 @@ fn compute<T: Real>(joints: &mut [Joint<T>]) -> Option<()> {
         };
         if k == 0 {
             // F_0 is F_1 at q = 0 (θ0_1 = d0_1 = 0, no twist or offset before it)
-            dh.base_rotation = f_k.rotation;
+            dh.base_frame = f_k;
         }
         if let Some((f_prev, x_prev)) = &prev {
             let z_prev = f_prev.rotation.column(2).into_owned();
@@ -195,6 +203,7 @@ fn compute<T: Real>(joints: &mut [Joint<T>]) -> Option<()> {
             dh.a = step.dot(x_prev);
             dh.d0 = step.dot(&z);
             dh.theta0 = (x_prev.cross(&x).dot(&z)).atan2(x_prev.dot(&x));
+            (dh.sin_theta0, dh.cos_theta0) = dh.theta0.sin_cos();
             // the DH transform must rebuild F_k from F_{k-1}
             let rebuilt = f_prev.compose(&dh_transform(&dh, dh.theta0, dh.d0));
             let err = (rebuilt.rotation - f_k.rotation).amax()
@@ -207,6 +216,7 @@ fn compute<T: Real>(joints: &mut [Joint<T>]) -> Option<()> {
         // the link's inertia in F_k: C = J_k⁻¹ F_k is F_k in the joint frame
         let c_k = joint_pose.inv_compose(&f_k);
         dh.body = joints[k].inertia.transformed_inv(&c_k).at_origin();
+        dh.joint_in_dh = f_k.inv_compose(&joint_pose);
         joints[k].dh = dh;
         prev = Some((f_k, x));
         if let Some((p, l)) = next {
