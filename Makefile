@@ -47,6 +47,9 @@ rust-test:
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets -- -D warnings
 	PROPTEST_RNG_SEED=$(PROPTEST_RNG_SEED) cargo test --workspace
+	@# the fuzz harness (outside the workspace) against the current API, on stable: an API
+	@# change that breaks it fails here, not only in the nightly fuzz-smoke
+	cargo check -q --manifest-path fuzz/Cargo.toml --lib
 
 no-std:
 	cargo build -p limbkin-core --no-default-features --features libm

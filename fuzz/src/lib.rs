@@ -213,7 +213,7 @@ pub fn exercise(model: &Model<f64>, s: &State, inputs_moderate: bool) {
         o.finite("rnea", t.iter());
         let mut out = vec![Force::zero(); n];
         if o.ok(rnea::joint_reaction_wrenches(
-            model, &ws, reference, &mut out,
+            model, &mut ws, &q, &qd, &qdd, &f_ext, reference, &mut out,
         ))
         .is_some()
         {
