@@ -84,7 +84,7 @@ pub fn crba<'w, T: Real, S: Storage>(
     q: &[T],
 ) -> Result<&'w S::Matrix<T>> {
     check_state(model, ws, q)?;
-    if model.joints().iter().all(|j| j.dh.valid) {
+    if model.has_dh_frames() {
         crba_dh_unchecked(model, &mut ws.crba, q);
     } else {
         crba_unchecked(model, &mut ws.kin, &mut ws.jac, &mut ws.crba, q);

@@ -146,7 +146,7 @@ fn columns_and_pose<T: Real, S: Storage>(
     use crate::storage::VectorBuf;
     let f = &model.frames()[frame.0];
     let parent = f.parent;
-    let o_m_f = if parent > 0 && model.joints().iter().all(|j| j.dh.valid) {
+    let o_m_f = if parent > 0 && model.has_dh_frames() {
         let joints = &model.joints()[..parent];
         let dh = &mut ws.crba;
         let (cos, sin, d) = (

@@ -99,7 +99,7 @@ pub fn frame_placement<T: Real, S: Storage>(
 ) -> Result<SE3<T>> {
     let f = model.frame(frame)?;
     check_state(model, ws, q)?;
-    if f.parent > 0 && model.joints().iter().all(|j| j.dh.valid) {
+    if f.parent > 0 && model.has_dh_frames() {
         // the chain in the links' DH frames (two column mixes and two shifts per joint),
         // then the frame from the last DH frame: F_n · (J_n in F_n) · placement
         let pose = dh_pose_unchecked(model, &mut ws.crba, q, f.parent).compose(

@@ -206,7 +206,7 @@ fn body_wrench<T: Real>(body: &OriginInertia<T>, v: &[T; 6], a: &[T; 6]) -> [T; 
 /// Whether [`rnea_dh_unchecked`] serves the call: the model has DH frames and no external
 /// wrench is given.
 fn dh_serves<T: Real, S: Storage>(model: &Model<T, S>, f_ext: &[ExternalWrench<T>]) -> bool {
-    f_ext.is_empty() && model.joints().iter().all(|j| j.dh.valid)
+    f_ext.is_empty() && model.has_dh_frames()
 }
 
 /// [`gravity_torques`] on checked inputs: the weights of the subtrees (module docs). Fills

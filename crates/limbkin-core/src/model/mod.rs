@@ -174,6 +174,16 @@ impl<T: Real, S: Storage> Model<T, S> {
         Ok(())
     }
 
+    /// Whether the links have modified-DH frames (`dh_frames`): the recursions in DH frames
+    /// (CRBA, RNEA, FK, the Jacobian) serve the model. The frames are set on every joint or
+    /// on none, so the first joint tells.
+    #[inline]
+    pub(crate) fn has_dh_frames(&self) -> bool {
+        let valid = self.joints.first().is_some_and(|j| j.dh.valid);
+        debug_assert!(self.joints.iter().all(|j| j.dh.valid == valid));
+        valid
+    }
+
     /// Gravity in the base frame (default `(0, 0, -9.81)` m/s²).
     pub fn gravity(&self) -> &Vector3<T> {
         &self.gravity
