@@ -118,8 +118,24 @@ pub fn frame_jacobian<'w, T: Real, S: Storage>(
     frame: FrameId,
     reference: Reference,
 ) -> Result<&'w S::Jacobian<T>> {
-    let parent = model.frame(frame)?.parent;
+    model.frame(frame)?;
     check_state(model, ws, q)?;
+    frame_jacobian_checked(model, ws, q, frame, reference);
+    Ok(&ws.jac.jacobian)
+}
+
+/// [`frame_jacobian`] on checked inputs (a valid `frame`, a finite `q` of the model's
+/// length): into `ws.jac.jacobian`, and the frame's pose into `ws.kin.o_m_f[frame]`; with
+/// the model's DH frames, the joint poses of `ws.kin` are not written.
+#[inline(always)]
+pub(crate) fn frame_jacobian_checked<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &mut Workspace<T, S>,
+    q: &[T],
+    frame: FrameId,
+    reference: Reference,
+) {
+    let parent = model.frames()[frame.0].parent;
     let o_m_f = columns_and_pose(model, ws, q, frame);
     let jac = &mut ws.jac;
     for i in 0..parent {
@@ -127,7 +143,6 @@ pub fn frame_jacobian<'w, T: Real, S: Storage>(
         set_column(&mut jac.jacobian, i, &m);
     }
     zero_columns(&mut jac.jacobian, parent);
-    Ok(&ws.jac.jacobian)
 }
 
 /// The WORLD columns of the joints that move `frame` (into `ws.jac.world_jacobian`) and

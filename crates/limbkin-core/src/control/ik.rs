@@ -10,23 +10,23 @@
 //! ```
 //! and accepts `q + Δq` (projected into the joint limits) when it lowers `E`; otherwise
 //! the damping grows tenfold and the step is tried again (Levenberg's rule: after a
-//! success it shrinks tenfold, down to 10⁻⁶ of the rule's value, so that the last
+//! success it halves, down to 10⁻⁶ of the rule's value, so that the last
 //! iterations are Gauss–Newton steps and converge quadratically to 1e-9). An attempt
-//! whose `E` does not halve within 5 iterations is stalled (a local minimum, or pressed
+//! whose `E` does not halve within 4 iterations is stalled (a local minimum, or pressed
 //! against a limit) and gives way to a restart; after 10 restarts the window grows to 20
 //! iterations, for the rare targets that need slow progress. When an attempt stalls or runs
 //! out of iterations, the solver restarts from a random configuration within the limits
 //! (seeded, so a solve is reproducible). Both damping rules are those the Robotics
 //! Toolbox for Python benchmarks as its fastest numerical IK (Haviland & Corke 2023).
 
-use crate::algo::cholesky::solve_spd_in_place;
-use crate::algo::jacobian::frame_jacobian_unchecked;
+use crate::algo::cholesky::{solve_damped_small, solve_spd_in_place, SMALL_SPD};
+use crate::algo::jacobian::frame_jacobian_checked;
 use crate::error::{Error, Result};
 use crate::model::frame::FrameId;
 use crate::model::{Model, Reference};
 use crate::rng::SplitMix64;
 use crate::spatial::{rotation::log3, se3::SE3};
-use crate::storage::{DefaultStorage, MatrixBuf, Storage, VectorBuf};
+use crate::storage::{DefaultStorage, JacobianBuf, MatrixBuf, Storage, VectorBuf};
 use crate::workspace::Workspace;
 use crate::Real;
 use nalgebra::Vector6;
@@ -57,12 +57,18 @@ pub enum IkDamping<T: Real> {
     },
 }
 
-/// The damping multiplier of an attempt's first step: the rule's own damping (×10 after a rejection, ÷10 after a
-/// success, floor 1e-6).
+/// The damping multiplier of an attempt's first step: the rule's own damping (×[`RAISE`]
+/// after a rejection, ÷[`RELAX`] after a success, floor 1e-6).
 const INITIAL_BOOST: f64 = 1.0;
-/// Iterations over which `E` must at least halve, else the attempt restarts (5: measured
-/// fastest on UR5 and Panda among 3–15, see BENCHMARKS.md).
-const STALL_WINDOW: usize = 5;
+/// The damping's growth after a rejected step.
+const RAISE: f64 = 10.0;
+/// The damping's shrink after an accepted step. 2 rather than Levenberg's 10: the median
+/// solve (`ik_report`, random starts, 3,000 targets) takes 21 iterations instead of 25 on
+/// the UR5 and 31 instead of 36 on the Panda (3 and 1.5 need more), with the same success.
+const RELAX: f64 = 2.0;
+/// Iterations over which `E` must at least halve, else the attempt restarts (4: the fewest
+/// median iterations on UR5 and Panda among 3–8 with [`RELAX`] = 2, see BENCHMARKS.md).
+const STALL_WINDOW: usize = 4;
 
 /// Restarts after which an attempt is given [`PATIENT_STALL_WINDOW`] iterations to halve `E`.
 const PATIENT_AFTER: usize = 10;
@@ -131,7 +137,13 @@ pub struct IkSolver<T: Real, S: Storage = DefaultStorage> {
     /// Options.
     pub config: IkConfig<T>,
     ws: Workspace<T, S>,
-    /// `Jᵀ J + λ I`, then its Cholesky factor.
+    /// `Jᵀ J` at the current iterate (its lower triangle): kept, so that a rejected trial
+    /// costs a new damping and a solve, not a new Jacobian.
+    jtj: S::Matrix<T>,
+    /// `Jᵀ e` at the current iterate.
+    jte: S::Vector<T>,
+    /// `Jᵀ J + λ I`, then its Cholesky factor (above [`SMALL_SPD`] joints; below, on the
+    /// stack).
     normal: S::Matrix<T>,
     /// `Jᵀ e`, then the step `Δq`.
     step: S::Vector<T>,
@@ -147,11 +159,14 @@ impl<T: Real, S: Storage> IkSolver<T, S> {
         let n = model.dof();
         let v =
             || S::Vector::<T>::zeros(n).unwrap_or_else(|| S::Vector::<T>::zeros(0).expect("empty"));
+        let m =
+            || S::Matrix::<T>::zeros(n).unwrap_or_else(|| S::Matrix::<T>::zeros(0).expect("empty"));
         Self {
             config,
             ws: Workspace::new(model),
-            normal: S::Matrix::<T>::zeros(n)
-                .unwrap_or_else(|| S::Matrix::<T>::zeros(0).expect("empty")),
+            jtj: m(),
+            jte: v(),
+            normal: m(),
             step: v(),
             q: v(),
             trial: v(),
@@ -275,18 +290,18 @@ impl<T: Real, S: Storage> IkSolver<T, S> {
         let c = self.config;
         let n = model.dof();
         let half: T = nalgebra::convert(0.5);
-        let ten: T = nalgebra::convert(10.0);
+        let (raise, relax): (T, T) = (nalgebra::convert(RAISE), nalgebra::convert(RELAX));
         let (rows_from, rows_to) = match c.task {
             IkTask::Position => (0, 3),
             IkTask::Orientation => (3, 6),
             IkTask::Pose => (0, 6),
         };
-        let mut e = task_error(model, &mut self.ws, target, frame, self.q.as_slice(), true);
+        let mut e = task_error(model, &mut self.ws, target, frame, self.q.as_slice());
         let mut cost = half * e.rows(rows_from, rows_to - rows_from).norm_squared();
         // the first step trusts the linearization as the rule says; rejections raise it
         let mut boost: T = nalgebra::convert(INITIAL_BOOST);
-        // the jacobian in ws.jac is the one at self.q (false after a rejected trial)
-        let mut jacobian_at_q = true;
+        // ws.jac.jacobian holds J at self.q, whose Jᵀ J and Jᵀ e are not yet formed
+        let mut new_iterate = true;
         let mut cost_checkpoint = cost;
         for it in 0..c.max_iterations {
             if self.converged(&e) {
@@ -300,36 +315,41 @@ impl<T: Real, S: Storage> IkSolver<T, S> {
                 }
                 cost_checkpoint = cost;
             }
-            if !jacobian_at_q {
-                e = task_error(model, &mut self.ws, target, frame, self.q.as_slice(), true);
-                jacobian_at_q = true;
-            }
             *iterations += 1;
+            if new_iterate {
+                // Jᵀ J and Jᵀ e over the task rows (J is in ws.jac.jacobian from `task_error`)
+                let j = &self.ws.jac.jacobian.as_slice()[..6 * n];
+                let (jtj, stride) = self.jtj.raw_mut();
+                let jte = &mut self.jte.as_mut_slice()[..n];
+                match c.task {
+                    IkTask::Position => normal_equations::<T, 0, 3>(j, &e, jtj, stride, jte),
+                    IkTask::Orientation => normal_equations::<T, 3, 3>(j, &e, jtj, stride, jte),
+                    IkTask::Pose => normal_equations::<T, 0, 6>(j, &e, jtj, stride, jte),
+                }
+                new_iterate = false;
+            }
             let lambda = boost
                 * match c.damping {
                     IkDamping::Sugihara { w_n } => cost + w_n,
                     IkDamping::Chan { lambda0 } => lambda0 * cost,
                 };
-            // Jᵀ J + λ I and Jᵀ e over the task rows (J is in ws.jac.jacobian from `error`)
-            let j = &self.ws.jac.jacobian;
-            for a in 0..n {
-                let mut g = T::zero();
-                for r in rows_from..rows_to {
-                    g += j[(r, a)] * e[r];
+            // (Jᵀ J + λ I) Δq = Jᵀ e
+            let (jtj, jtj_stride) = self.jtj.raw();
+            let g = &mut self.step.as_mut_slice()[..n];
+            g.copy_from_slice(&self.jte.as_slice()[..n]);
+            let solved = if n <= SMALL_SPD {
+                solve_damped_small(jtj, jtj_stride, lambda, g)
+            } else {
+                let (normal, stride) = self.normal.raw_mut();
+                for a in 0..n {
+                    normal[a * stride + a..a * stride + n]
+                        .copy_from_slice(&jtj[a * jtj_stride + a..a * jtj_stride + n]);
+                    normal[a * stride + a] += lambda;
                 }
-                self.step[a] = g;
-                for b in a..n {
-                    let mut s = T::zero();
-                    for r in rows_from..rows_to {
-                        s += j[(r, a)] * j[(r, b)];
-                    }
-                    self.normal[(a, b)] = s;
-                    self.normal[(b, a)] = s;
-                }
-                self.normal[(a, a)] += lambda;
-            }
-            if solve_spd_in_place(&mut self.normal.view_mut(), self.step.as_mut_slice()).is_err() {
-                boost *= ten;
+                solve_spd_in_place(normal, stride, g)
+            };
+            if solved.is_err() {
+                boost *= raise;
                 continue;
             }
             for k in 0..n {
@@ -339,14 +359,7 @@ impl<T: Real, S: Storage> IkSolver<T, S> {
                 clamp_to_limits(model, self.trial.as_mut_slice());
             }
             // the trial's error and Jacobian (kept if the trial is accepted)
-            let e_trial = task_error(
-                model,
-                &mut self.ws,
-                target,
-                frame,
-                self.trial.as_slice(),
-                true,
-            );
+            let e_trial = task_error(model, &mut self.ws, target, frame, self.trial.as_slice());
             let cost_trial = half * e_trial.rows(rows_from, rows_to - rows_from).norm_squared();
             if cost_trial < cost {
                 core::mem::swap(&mut self.q, &mut self.trial);
@@ -356,10 +369,10 @@ impl<T: Real, S: Storage> IkSolver<T, S> {
                 // millionth of the rule's damping, so that the last iterations are
                 // Gauss–Newton and converge quadratically)
                 let floor: T = nalgebra::convert(1e-6);
-                boost = (boost / ten).max(floor);
+                boost = (boost / relax).max(floor);
+                new_iterate = true;
             } else {
-                jacobian_at_q = false;
-                boost *= ten;
+                boost *= raise;
                 let huge: T = nalgebra::convert(1e12);
                 if boost > huge {
                     break; // stalled: a local minimum or a limit; restart
@@ -386,33 +399,52 @@ impl<T: Real, S: Storage> IkSolver<T, S> {
     }
 }
 
-/// The error `[p_d − p; log(R_d Rᵀ)]` of `frame` at `q` (base axes); with `jacobian`,
-/// also its LOCAL_WORLD_ALIGNED Jacobian into `ws.jac.jacobian`.
+/// The error `[p_d − p; log(R_d Rᵀ)]` of `frame` at `q` (base axes), and its
+/// LOCAL_WORLD_ALIGNED Jacobian into `ws.jac.jacobian` (in the model's DH frames when it
+/// has them).
 pub(crate) fn task_error<T: Real, S: Storage>(
     model: &Model<T, S>,
     ws: &mut Workspace<T, S>,
     target: &SE3<T>,
     frame: FrameId,
     q: &[T],
-    jacobian: bool,
 ) -> Vector6<T> {
-    let pose = if jacobian {
-        frame_jacobian_unchecked(
-            model,
-            &mut ws.kin,
-            &mut ws.jac,
-            q,
-            frame,
-            Reference::LocalWorldAligned,
-        );
-        ws.kin.o_m_f[frame.0]
-    } else {
-        crate::algo::kinematics::forward_kinematics_unchecked(model, &mut ws.kin, q);
-        ws.frame_placement(model, frame)
-    };
+    frame_jacobian_checked(model, ws, q, frame, Reference::LocalWorldAligned);
+    let pose = ws.kin.o_m_f[frame.0];
     let dp = target.translation - pose.translation;
     let dr = log3(&(target.rotation * pose.rotation.transpose()));
     Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+}
+
+/// The lower triangle of `Jᵀ J` (column-major, column stride `stride`) and `Jᵀ e`
+/// (into `g`, `n = g.len()`) over the `R` task rows from `FROM` of the column-major
+/// `6 × n` Jacobian `j`: each entry a dot product of two columns.
+#[inline(always)]
+fn normal_equations<T: Real, const FROM: usize, const R: usize>(
+    j: &[T],
+    e: &Vector6<T>,
+    normal: &mut [T],
+    stride: usize,
+    g: &mut [T],
+) {
+    let n = g.len();
+    let columns = || j[..6 * n].chunks_exact(6);
+    let dot = |x: &[T], y: &[T]| {
+        let mut s = x[FROM] * y[FROM];
+        for r in FROM + 1..FROM + R {
+            s += x[r] * y[r];
+        }
+        s
+    };
+    let e = e.as_slice();
+    for (a, ca) in columns().enumerate() {
+        g[a] = dot(ca, e);
+        let column = &mut normal[a * stride..a * stride + n];
+        column[a] = dot(ca, ca);
+        for (x, cb) in column[a + 1..].iter_mut().zip(columns().skip(a + 1)) {
+            *x = dot(ca, cb);
+        }
+    }
 }
 
 /// Projects `q` into the joints' position limits.
