@@ -959,8 +959,10 @@ def test_from_dh_strict_rejects_doubtful_inertia() -> None:
 @pytest.mark.parametrize("reference", OPTION_VALUES["reference"])
 @pytest.mark.parametrize("frame", OPTION_VALUES["frame"])
 def test_fk_jacobian_is_bit_for_bit_the_two_calls(panda: Robot, frame: Any, reference: str) -> None:
-    q = panda.random_configuration(600, seed=11)  # above the parallel threshold
-    for qs in (q[0], q[:5], q):
+    q = panda.random_configuration(601, seed=11)  # above the parallel threshold, odd
+    huge = q.copy()
+    huge[6, 3] = 3e5  # beyond the two-state kernel's angle reduction: that pair goes one by one
+    for qs in (q[0], q[:5], q, huge):
         pose, jac = panda.fk_jacobian(qs, frame=frame, reference=reference)
         assert np.array_equal(pose, panda.fk(qs, frame=frame))
         assert np.array_equal(jac, panda.jacobian(qs, frame=frame, reference=reference))
