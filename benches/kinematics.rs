@@ -1,10 +1,9 @@
-//! Criterion benchmarks: forward kinematics, the tip Jacobian (one state, and two at once
-//! as batches run it) and J̇ (UR5, Panda, a 7-joint DH arm), f64 and f32.
+//! Criterion benchmarks: forward kinematics, the tip Jacobian and J̇ (UR5, Panda, a 7-joint
+//! DH arm), f64 and f32.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use limbkin_benches::{models, state_in};
 use limbkin_core::algo::jacobian::{frame_jacobian, frame_jacobian_time_variation};
-use limbkin_core::algo::jacobian_lanes::{frame_jacobian_lanes, LANES};
 use limbkin_core::algo::kinematics::{forward_kinematics, frame_placement};
 use limbkin_core::{Model, Real, Reference, Workspace};
 use std::hint::black_box;
@@ -38,23 +37,6 @@ fn kinematics_in<T: Real>(c: &mut Criterion, name: &str, model: &Model<T>) {
                 })
             });
         }
-        // LANES states per call (the batch kernel): compare with LANES × tip_jacobian_lwa
-        let n = model.dof();
-        let qs: [Vec<T>; LANES] = core::array::from_fn(|l| state_in(n, 3 + l as u64));
-        let mut poses: [Vec<T>; LANES] = core::array::from_fn(|_| vec![T::zero(); 16]);
-        let mut jacobians: [Vec<T>; LANES] = core::array::from_fn(|_| vec![T::zero(); 6 * n]);
-        c.bench_function(
-            &format!("{name}/tip_pose_and_jacobian_lwa_{LANES}_states"),
-            |b| {
-                b.iter(|| {
-                    let q = core::array::from_fn(|l| black_box(qs[l].as_slice()));
-                    let p = poses.each_mut().map(|p| p.as_mut_slice());
-                    let j = jacobians.each_mut().map(|j| j.as_mut_slice());
-                    frame_jacobian_lanes(&model, q, model.tip(), Reference::LocalWorldAligned, p, j)
-                        .unwrap()
-                })
-            },
-        );
         c.bench_function(&format!("{name}/tip_jacobian_dot_lwa"), |b| {
             b.iter(|| {
                 frame_jacobian_time_variation(

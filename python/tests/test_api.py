@@ -961,7 +961,7 @@ def test_from_dh_strict_rejects_doubtful_inertia() -> None:
 def test_fk_jacobian_is_bit_for_bit_the_two_calls(panda: Robot, frame: Any, reference: str) -> None:
     q = panda.random_configuration(601, seed=11)  # above the parallel threshold, odd
     huge = q.copy()
-    huge[6, 3] = 3e5  # beyond the two-state kernel's angle reduction: that pair goes one by one
+    huge[6, 3] = 3e5  # beyond the sin/cos kernel's own angle reduction (libm for that pair)
     for qs in (q[0], q[:5], q, huge):
         pose, jac = panda.fk_jacobian(qs, frame=frame, reference=reference)
         assert np.array_equal(pose, panda.fk(qs, frame=frame))

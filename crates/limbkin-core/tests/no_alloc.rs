@@ -14,7 +14,6 @@ use limbkin_core::algo::jacobian::{
     analytic_jacobian, frame_jacobian, frame_jacobian_time_variation, frame_velocity,
     joint_jacobians,
 };
-use limbkin_core::algo::jacobian_lanes::{frame_jacobian_lanes, LANES};
 use limbkin_core::algo::kinematics::{
     forward_kinematics, forward_kinematics_all_frames, frame_placement, update_frame_placements,
 };
@@ -178,7 +177,6 @@ fn every_algorithm_allocates_nothing<S: Storage>(model: &Model<f64, S>) {
         vec![0.0; 7 * (STEPS + 1)],
         vec![0.0; 7 * (STEPS + 1)],
     );
-    let (mut lane_poses, mut lane_jacobians) = ([[0.0; 16]; LANES], [[0.0; 42]; LANES]);
     let count = allocations_in(|| {
         for _ in 0..10 {
             forward_kinematics(&model, &mut ws, &q).unwrap();
@@ -195,12 +193,6 @@ fn every_algorithm_allocates_nothing<S: Storage>(model: &Model<f64, S>) {
                 frame_jacobian(&model, &mut ws, &q, frame, r).unwrap();
                 frame_jacobian_time_variation(&model, &mut ws, &q, &qd, model.tip(), r).unwrap();
                 frame_velocity(&model, &mut ws, &q, &qd, frame, r).unwrap();
-                let states = [q.as_slice(), &qd, &q, &qd];
-                let poses = lane_poses.each_mut().map(|p| p.as_mut_slice());
-                let jacobians = lane_jacobians.each_mut().map(|j| j.as_mut_slice());
-                let done =
-                    frame_jacobian_lanes(&model, states, frame, r, poses, jacobians).unwrap();
-                assert!(done, "the Panda has DH frames: the lanes kernel ran");
             }
             analytic_jacobian(&model, &mut ws, &q, model.tip()).unwrap();
             let f = [ExternalWrench::new(

@@ -259,15 +259,9 @@ where
     }
 }
 
-/// Rows per call of [`run2`]'s block function: a cancellation check per block (a few µs).
-const BLOCK_ROWS: usize = 64;
-
-/// [`run`] for an algorithm with two outputs per row (e.g. a pose and a Jacobian), handed
-/// out in blocks of up to [`BLOCK_ROWS`] consecutive rows (so that a kernel can take
-/// several rows at once): `f(model, ws, first_row, a, b)` fills the blocks `a` and `b`
-/// (whole rows of `stride_a` and `stride_b` values). The same threading, workspaces and
-/// interruption as [`run`]; a kernel that computes each row bit for bit as a single call
-/// keeps batches bit-identical.
+/// [`run`] for an algorithm with two outputs per row (e.g. a pose and a Jacobian): `f`
+/// gets the row's slice of each; the same threading, workspaces, interruption and
+/// bit-identical rows.
 #[allow(clippy::too_many_arguments)]
 pub fn run2<F>(
     py: Python<'_>,
@@ -297,12 +291,12 @@ where
                   first: usize,
                   a: &mut [f64],
                   b: &mut [f64]| {
-        a.chunks_mut(stride_a * BLOCK_ROWS)
-            .zip(b.chunks_mut(stride_b * BLOCK_ROWS))
+        a.chunks_exact_mut(stride_a)
+            .zip(b.chunks_exact_mut(stride_b))
             .enumerate()
-            .try_for_each(|(k, (ba, bb))| {
+            .try_for_each(|(k, (ra, rb))| {
                 check(cancel)?;
-                f(model, ws, first + k * BLOCK_ROWS, ba, bb)
+                f(model, ws, first + k, ra, rb)
             })
     };
     if rows == 1 {

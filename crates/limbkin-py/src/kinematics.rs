@@ -6,9 +6,7 @@ use crate::convert::{batched_shape, uninit_output, vectors};
 use crate::declare::{write_pose, write_row_major, Array, ParseOption};
 use crate::robot::Robot;
 use limbkin_core::algo::jacobian::frame_jacobian;
-use limbkin_core::algo::jacobian_lanes::{frame_jacobian_lanes, LANES};
 use limbkin_core::FrameId;
-use limbkin_core::Workspace;
 use numpy::PyArrayMethods;
 use pyo3::prelude::*;
 
@@ -43,44 +41,11 @@ impl Robot {
                 q.rows(),
                 (p.as_slice_mut()?, 16),
                 (j.as_slice_mut()?, 6 * dof),
-                |model, ws, first, poses, jacs| {
-                    let q = |i: usize| &qs[(first + i) * dof..(first + i + 1) * dof];
-                    let single =
-                        |ws: &mut Workspace<f64>, i: usize, pose: &mut [f64], jac: &mut [f64]| {
-                            let jacobian = frame_jacobian(model, ws, q(i), frame, reference)?;
-                            write_row_major(jacobian.as_slice(), 6, dof, jac);
-                            write_pose(&ws.kin.o_m_f[frame.0], pose);
-                            Ok::<(), limbkin_core::Error>(())
-                        };
-                    // LANES rows at a time where the lanes kernel applies (bit for bit
-                    // the single call), else one by one
-                    let mut i = 0;
-                    for (pose, jac) in poses
-                        .chunks_exact_mut(16 * LANES)
-                        .zip(jacs.chunks_exact_mut(6 * dof * LANES))
-                    {
-                        let mut p = pose.chunks_exact_mut(16);
-                        let mut j = jac.chunks_exact_mut(6 * dof);
-                        let p: [&mut [f64]; LANES] =
-                            std::array::from_fn(|_| p.next().unwrap_or_default());
-                        let j: [&mut [f64]; LANES] =
-                            std::array::from_fn(|_| j.next().unwrap_or_default());
-                        let states = std::array::from_fn(|l| q(i + l));
-                        let done = frame_jacobian_lanes(model, states, frame, reference, p, j)?;
-                        if !done {
-                            let rows = pose.chunks_exact_mut(16).zip(jac.chunks_exact_mut(6 * dof));
-                            for (l, (p, j)) in rows.enumerate() {
-                                single(ws, i + l, p, j)?;
-                            }
-                        }
-                        i += LANES;
-                    }
-                    let rows = poses[16 * i..]
-                        .chunks_exact_mut(16)
-                        .zip(jacs[6 * dof * i..].chunks_exact_mut(6 * dof));
-                    for (l, (p, j)) in rows.enumerate() {
-                        single(ws, i + l, p, j)?;
-                    }
+                |model, ws, i, pose, jac| {
+                    let jacobian =
+                        frame_jacobian(model, ws, &qs[i * dof..(i + 1) * dof], frame, reference)?;
+                    write_row_major(jacobian.as_slice(), 6, dof, jac);
+                    write_pose(&ws.kin.o_m_f[frame.0], pose);
                     Ok(())
                 },
             )?;

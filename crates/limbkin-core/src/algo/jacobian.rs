@@ -69,7 +69,7 @@ fn zero_columns<T: Real, J: JacobianBuf<T>>(j: &mut J, from: usize) {
 
 /// Expresses a WORLD twist `m` (rigidly attached to frame `o_m_f`) in `reference`.
 #[inline]
-pub(crate) fn express<T: Real>(o_m_f: &SE3<T>, m: &Motion<T>, reference: Reference) -> Motion<T> {
+fn express<T: Real>(o_m_f: &SE3<T>, m: &Motion<T>, reference: Reference) -> Motion<T> {
     match reference {
         Reference::World => *m,
         Reference::LocalWorldAligned => {

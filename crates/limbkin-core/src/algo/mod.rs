@@ -8,7 +8,6 @@ pub(crate) mod dh_steps;
 pub mod energy;
 pub mod external;
 pub mod jacobian;
-pub mod jacobian_lanes;
 pub mod kinematics;
 pub mod passive;
 pub mod rnea;

@@ -27,7 +27,7 @@ pub const LANES: usize = 2;
 
 /// Largest `|x|` the lane kernel reduces itself: `k ≤ 2¹⁷ · 2/π` keeps `k · PIO2_1` and
 /// `k · PIO2_2` exact (each part of `π/2` has 33 significant bits).
-pub(crate) const REDUCE_LIMIT: f64 = 131072.0;
+const REDUCE_LIMIT: f64 = 131072.0;
 
 /// `π/2 = PIO2_1 + PIO2_2 + PIO2_3`, the first two with 33 significant bits (fdlibm's
 /// `pio2_1`, `pio2_2`; `PIO2_3` is the rest to 53 bits).
