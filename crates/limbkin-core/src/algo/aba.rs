@@ -27,13 +27,13 @@
 //! ```
 
 use super::external::{gather_external, ExternalWrench};
-use super::jacobian::{column, set_column, world_columns};
+use super::jacobian::world_columns;
 use super::kinematics::forward_kinematics_unchecked;
 use crate::error::{check_state, check_vector, Error, Result};
 use crate::model::joint::Joint;
 use crate::model::Model;
 use crate::spatial::{force::Force, inertia::mul_matrix6, motion::Motion, se3::SE3};
-use crate::storage::{Storage, VectorBuf};
+use crate::storage::{JacobianBuf, MatrixBuf, Storage, VectorBuf};
 use crate::workspace::{AbaData, KinematicsData, Workspace};
 use crate::Real;
 use nalgebra::Matrix6;
@@ -230,43 +230,48 @@ pub fn minv<'w, T: Real, S: Storage>(
     forward_kinematics_unchecked(model, kin, q);
     world_columns(model, kin, jac, n);
     let joints = model.joints();
-    let (j, f, p, m) = (
-        &jac.world_jacobian,
-        &mut out.f_cols,
-        &mut out.p_cols,
-        &mut out.minv,
-    );
+    // every buffer through its storage: 6-entry columns of the 6 × n ones, and M⁻¹'s entry
+    // (r, c) at c · ld + r (index arithmetic was a third of the instructions through the
+    // matrices' (r, c) indexing)
+    let j = &jac.world_jacobian.as_slice()[..6 * n];
+    let f = &mut out.f_cols.as_mut_slice()[..6 * n];
+    let p = &mut out.p_cols.as_mut_slice()[..6 * n];
+    let uw = &mut out.u_world.as_mut_slice()[..6 * n];
+    let (m, ld) = out.minv.raw_mut();
+    let six = |x: &[T]| -> [T; 6] { core::array::from_fn(|r| x[r]) };
+    let dot = |a: &[T; 6], b: &[T]| {
+        (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) + (a[3] * b[3] + a[4] * b[4] + a[5] * b[5])
+    };
     // the articulated inertia of the subtree of joint i, WORLD
     let mut ia = Matrix6::zeros();
-    for i in (1..=n).rev() {
-        let k = i - 1;
+    for k in (0..n).rev() {
         let joint = &joints[k];
         joint
             .inertia
-            .at_origin_of(&kin.o_m_i[i])
+            .at_origin_of(&kin.o_m_i[k + 1])
             .add_to_matrix(&mut ia);
-        let jk = column(j, k);
-        let jk6 = jk.to_vector();
-        let u = mul_matrix6(&ia, &jk6);
-        let d = jk.dot(&Force::from_vector(&u)) + joint.armature;
+        let jk = six(&j[6 * k..]);
+        let u = mul_matrix6(&ia, &nalgebra::Vector6::from_column_slice(&jk));
+        let u: [T; 6] = core::array::from_fn(|r| u[r]);
+        let d = dot(&jk, &u) + joint.armature;
         if !d.is_finite() || d <= T::zero() {
             return Err(Error::Singular(NO_INERTIA));
         }
         aba.d[k] = d;
         let d_inv = T::one() / d;
-        let u_world = Motion::from_vector(&u);
-        set_column(&mut out.u_world, k, &u_world);
-        m[(k, k)] = d_inv;
-        // M⁻¹[k, j] = -D⁻¹ J_kᵀ F[:, j] for the joints j after k
-        for c in i..n {
-            let fc = column(f, c);
-            m[(k, c)] = -d_inv * (jk.linear.dot(&fc.linear) + jk.angular.dot(&fc.angular));
+        uw[6 * k..6 * k + 6].copy_from_slice(&u);
+        m[k * ld + k] = d_inv;
+        let (fk, after) = f[6 * k..].split_at_mut(6);
+        for (x, &ur) in fk.iter_mut().zip(&u) {
+            *x = ur * d_inv;
         }
-        // F[:, j] += U_k M⁻¹[k, j] for j ≥ k (column k is first written here)
-        set_column(f, k, &u_world.scale(d_inv));
-        for c in i..n {
-            let fc = column(f, c) + u_world.scale(m[(k, c)]);
-            set_column(f, c, &fc);
+        // for the joints c after k: M⁻¹[k, c] = -D⁻¹ J_kᵀ F[:, c], then F[:, c] += U_k M⁻¹[k, c]
+        for (c, fc) in (k + 1..n).zip(after.chunks_exact_mut(6)) {
+            let mkc = -d_inv * dot(&jk, fc);
+            m[c * ld + k] = mkc;
+            for (x, &ur) in fc.iter_mut().zip(&u) {
+                *x += ur * mkc;
+            }
         }
         // IA_{i-1} = I_{i-1} + IA_i − U_i U_iᵀ / D_i
         for c in 0..6 {
@@ -276,28 +281,31 @@ pub fn minv<'w, T: Real, S: Storage>(
             }
         }
     }
-    for i in 1..=n {
-        let k = i - 1;
-        if i > 1 {
-            // M⁻¹[k, j] -= D⁻¹ U_kᵀ P[:, j] for j ≥ k
-            let d_inv = T::one() / aba.d[k];
-            let uk = column(&out.u_world, k);
-            for c in k..n {
-                let pc = column(p, c);
-                m[(k, c)] -= d_inv * (uk.linear.dot(&pc.linear) + uk.angular.dot(&pc.angular));
+    for k in 0..n {
+        let jk = six(&j[6 * k..]);
+        let uk = six(&uw[6 * k..]);
+        let d_inv = T::one() / aba.d[k];
+        // M⁻¹[k, c] -= D⁻¹ U_kᵀ P[:, c] (k > 0), then P[:, c] += J_k M⁻¹[k, c], for c ≥ k
+        // (every column of P is first written at k = 0)
+        for (c, pc) in (k..n).zip(p[6 * k..].chunks_exact_mut(6)) {
+            let mut mkc = m[c * ld + k];
+            if k > 0 {
+                mkc -= d_inv * dot(&uk, pc);
+                m[c * ld + k] = mkc;
+                for (x, &jr) in pc.iter_mut().zip(&jk) {
+                    *x += jr * mkc;
+                }
+            } else {
+                for (x, &jr) in pc.iter_mut().zip(&jk) {
+                    *x = jr * mkc;
+                }
             }
         }
-        // P[:, j] += J_k M⁻¹[k, j] for j ≥ k (every column is first written at k = 0)
-        let jk = column(j, k);
-        for c in k..n {
-            let pc = jk.scale(m[(k, c)]);
-            let pc = if k == 0 { pc } else { column(p, c) + pc };
-            set_column(p, c, &pc);
-        }
     }
-    for k in 0..n {
-        for c in 0..k {
-            m[(k, c)] = m[(c, k)];
+    // the lower triangle from the upper
+    for c in 0..n {
+        for r in c + 1..n {
+            m[c * ld + r] = m[r * ld + c];
         }
     }
     Ok(&ws.minv.minv)
