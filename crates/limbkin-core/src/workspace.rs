@@ -97,20 +97,24 @@ pub struct CrbaData<T: Real, S: Storage> {
     pub dh_wrench: S::Jacobian<T>,
 }
 
-/// Articulated-body algorithm (also the articulated step of `M⁻¹`).
+/// Articulated-body algorithm, in WORLD (base axes, base origin; see `algo::aba`); in body
+/// frames for `f32` (whose digits the lever arms of WORLD would cost), with `S_i` for
+/// `J_i`.
 #[derive(Clone, Debug)]
 pub struct AbaData<T: Real, S: Storage> {
-    /// Velocity-product accelerations `c_i = v_i × S_i q̇_i`, body frames.
+    /// Velocity-product accelerations `c_i = v_{i-1} × J_i q̇_i`, WORLD.
     pub c: S::Bodies<Motion<T>>,
-    /// Articulated-body inertias `IA_i`, body frames.
+    /// Articulated-body inertias `IA_i`, WORLD (at the base origin).
     pub ia: S::Bodies<Matrix6<T>>,
-    /// Articulated bias forces `pA_i`, body frames.
+    /// Articulated bias forces `pA_i`, WORLD.
     pub pa: S::Bodies<Force<T>>,
-    /// `U_i = IA_i S_i`, body frames.
+    /// `U_i = IA_i J_i`, WORLD.
     pub u_force: S::Bodies<Force<T>>,
-    /// `D_i = S_iᵀ U_i` (+ armature), per joint.
+    /// The joints' WORLD columns `J_i = oX_i S_i`.
+    pub j: S::Bodies<Motion<T>>,
+    /// `D_i = J_iᵀ U_i` (+ armature), per joint.
     pub d: S::Vector<T>,
-    /// `u_i = τ_i − S_iᵀ pA_i`, per joint.
+    /// `u_i = τ_i − J_iᵀ pA_i`, per joint.
     pub u: S::Vector<T>,
     /// Joint accelerations `q̈` of the last forward dynamics.
     pub qdd: S::Vector<T>,
@@ -229,6 +233,7 @@ impl<T: Real, S: Storage> Workspace<T, S> {
                 ia: list(b, Matrix6::zeros()),
                 pa: list(b, Force::zero()),
                 u_force: list(b, Force::zero()),
+                j: list(b, Motion::zero()),
                 d: vector(n),
                 u: vector(n),
                 qdd: vector(n),

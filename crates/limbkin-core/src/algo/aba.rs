@@ -10,6 +10,11 @@
 //! a_0 = -g
 //! for i = 1..n:  a' = X_i⁻¹ a_{i-1} + c_i;  q̈_i = (u_i - U_iᵀ a') / D_i;  a_i = a' + S_i q̈_i
 //! ```
+//! In `f64` the same three passes run in WORLD (base axes, base origin), as Pinocchio 3
+//! does: the articulated inertias and bias forces of a serial chain then add to the
+//! parent's without the congruence `X* Ia X*ᵀ` (see [`aba_unchecked`]); `f32` keeps the
+//! body frames, whose numbers stay small.
+//!
 //! `M⁻¹`: the ABA-based algorithm of Carpentier (2018), as Pinocchio's `computeMinverse`,
 //! in WORLD (base axes, base origin) with `J_i = oX_i S_i`, so that the articulated
 //! inertias of a serial chain add without a transform and one 6 × n buffer per pass
@@ -75,9 +80,126 @@ pub(crate) fn articulated_step<T: Real, S: Storage>(
     Ok(Some(ia))
 }
 
-/// The three passes on checked inputs; `tau_offset`, when given, is added to `tau`
-/// (passive joint forces). Fills `kin` and `aba` (`aba.qdd` is the result).
+/// The three passes on checked inputs, in WORLD (base axes, base origin: Pinocchio 3's
+/// convention; Featherstone 2008 §7.3 with every quantity in one frame): with `J_i` the
+/// joint's WORLD column and `v_i` the body's WORLD velocity, the articulated inertias and
+/// bias forces of a serial chain add to the parent's without any transform, and each
+/// body's inertia is moved to the base origin once (`oX_i* I_i oX_iᵀ`):
+/// ```text
+/// for i = 1..n:  v_i = v_{i-1} + J_i q̇_i;  c_i = v_{i-1} × J_i q̇_i   (J̇_i q̇_i, J̇_i = v_i × J_i)
+///                IA_i = oI_i;  pA_i = v_i ×* oI_i v_i − f_ext_i
+/// for i = n..1:  U_i = IA_i J_i;  D_i = J_iᵀ U_i (+ armature);  u_i = τ_i − J_iᵀ pA_i
+///                IA_{i-1} += IA_i − U_i U_iᵀ / D_i
+///                pA_{i-1} += pA_i + (IA_i − U_i U_iᵀ / D_i) c_i + U_i u_i / D_i
+/// a_0 = −g;  for i = 1..n:  a' = a_{i-1} + c_i;  q̈_i = (u_i − U_iᵀ a') / D_i;  a_i = a' + J_i q̈_i
+/// ```
+/// `tau_offset`, when given, is added to `tau` (passive joint forces). Fills `kin` (its
+/// `v` and `a` in WORLD) and `aba` (`aba.qdd` is the result).
+///
+/// In a scalar type with less than 10 significant digits (`f32`) the body-frame passes
+/// run instead ([`aba_local_unchecked`]): at the base origin, inertias of bodies a
+/// metre away lose digits to their lever arms (the firmware arm's accelerations in
+/// `f32`: 3.6e-5 relative error against `f64`, above the 2e-5 that its check allows and
+/// the body-frame passes keep to).
 pub(crate) fn aba_unchecked<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    kin: &mut KinematicsData<T, S>,
+    aba: &mut AbaData<T, S>,
+    q: &[T],
+    qd: &[T],
+    tau: &[T],
+    f_ext: &[ExternalWrench<T>],
+    tau_offset: Option<&[T]>,
+) -> Result<()> {
+    if T::default_epsilon() > nalgebra::convert(1e-10) {
+        aba_local_unchecked(model, kin, aba, q, qd, tau, f_ext, tau_offset)
+    } else {
+        aba_world_unchecked(model, kin, aba, q, qd, tau, f_ext, tau_offset)
+    }
+}
+
+/// The WORLD passes of [`aba_unchecked`].
+fn aba_world_unchecked<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    kin: &mut KinematicsData<T, S>,
+    aba: &mut AbaData<T, S>,
+    q: &[T],
+    qd: &[T],
+    tau: &[T],
+    f_ext: &[ExternalWrench<T>],
+    tau_offset: Option<&[T]>,
+) -> Result<()> {
+    forward_kinematics_unchecked(model, kin, q);
+    let external = !f_ext.is_empty();
+    if external {
+        gather_external(model, kin, f_ext, &mut aba.f_ext)?;
+    }
+    let joints = model.joints();
+    let n = model.dof();
+    let mut v = Motion::zero();
+    kin.v[0] = v;
+    for i in 1..=n {
+        let joint = &joints[i - 1];
+        let o_m_i = &kin.o_m_i[i];
+        let j = joint.motion_subspace_in(o_m_i);
+        let vj = j.scale(qd[i - 1]);
+        aba.c[i] = v.cross_motion(&vj);
+        v += vj;
+        let inertia = joint.inertia.at_origin_of(o_m_i);
+        let mut ia = Matrix6::zeros();
+        inertia.add_to_matrix(&mut ia);
+        aba.ia[i] = ia;
+        let bias = v.cross_force(&inertia.mul_motion(&v));
+        aba.pa[i] = if external {
+            bias - o_m_i.act_force(&aba.f_ext[i])
+        } else {
+            bias
+        };
+        aba.j[i] = j;
+        kin.v[i] = v;
+    }
+    for i in (1..=n).rev() {
+        let joint = &joints[i - 1];
+        let j = aba.j[i];
+        let u_vec = mul_matrix6(&aba.ia[i], &j.to_vector());
+        let u_force = Force::from_vector(&u_vec);
+        let d = j.dot(&u_force) + joint.armature;
+        if !d.is_finite() || d <= T::zero() {
+            return Err(Error::Singular(NO_INERTIA));
+        }
+        let tau_i = tau[i - 1] + tau_offset.map_or(T::zero(), |o| o[i - 1]);
+        let u = tau_i - j.dot(&aba.pa[i]);
+        (aba.u_force[i], aba.d[i - 1], aba.u[i - 1]) = (u_force, d, u);
+        if i > 1 {
+            let mut ia = aba.ia[i];
+            let u_over_d = u_vec / d;
+            for c in 0..6 {
+                for r in 0..6 {
+                    ia[(r, c)] -= u_vec[r] * u_over_d[c];
+                }
+            }
+            let pa =
+                aba.pa[i].to_vector() + mul_matrix6(&ia, &aba.c[i].to_vector()) + u_vec * (u / d);
+            aba.ia[i - 1] += ia;
+            aba.pa[i - 1] += Force::from_vector(&pa);
+        }
+    }
+    let mut a = Motion::new(-model.gravity(), nalgebra::Vector3::zeros());
+    kin.a[0] = a;
+    for i in 1..=n {
+        a += aba.c[i];
+        let qdd = (aba.u[i - 1] - a.dot(&aba.u_force[i])) / aba.d[i - 1];
+        aba.qdd[i - 1] = qdd;
+        a += aba.j[i].scale(qdd);
+        kin.a[i] = a;
+    }
+    Ok(())
+}
+
+/// The three passes of [`aba_unchecked`] in body frames (Featherstone 2008, Table 7.1, as
+/// the module documentation writes them): each articulated inertia is carried to the
+/// parent's frame by a congruence. Fills `kin` (`v`, `a` in body frames) and `aba`.
+fn aba_local_unchecked<T: Real, S: Storage>(
     model: &Model<T, S>,
     kin: &mut KinematicsData<T, S>,
     aba: &mut AbaData<T, S>,
@@ -309,4 +431,80 @@ pub fn minv<'w, T: Real, S: Storage>(
         }
     }
     Ok(&ws.minv.minv)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algo::dh_steps::tests::models_with_random_chains;
+    use crate::model::frame::FrameId;
+    use crate::model::Reference;
+    use crate::rng::SplitMix64;
+    use crate::workspace::Workspace;
+    use nalgebra::Vector3;
+
+    /// The WORLD passes against the body-frame passes (two formulations of Featherstone's
+    /// ABA) in f64, with external wrenches in every reference and passive torques, on the
+    /// built-in arms and random chains.
+    #[test]
+    fn world_and_body_frame_passes_agree() {
+        let mut rng = SplitMix64::new(23);
+        let (models, _) = models_with_random_chains(&mut rng, 40);
+        let mut compared = 0;
+        for model in &models {
+            let n = model.dof();
+            let mut ws = Workspace::new(model);
+            for trial in 0..4 {
+                let mut v = |scale: f64| -> Vec<f64> {
+                    (0..n).map(|_| rng.uniform(-scale, scale)).collect()
+                };
+                let (q, qd, tau, offset) = (v(3.0), v(2.0), v(5.0), v(1.0));
+                let frames = model.frames().len();
+                let f_ext: Vec<ExternalWrench<f64>> = (0..trial)
+                    .map(|k| {
+                        let reference = [
+                            Reference::Local,
+                            Reference::World,
+                            Reference::LocalWorldAligned,
+                        ][k % 3];
+                        let w = Force::new(
+                            Vector3::new(
+                                rng.uniform(-3.0, 3.0),
+                                rng.uniform(-3.0, 3.0),
+                                rng.uniform(-3.0, 3.0),
+                            ),
+                            Vector3::new(
+                                rng.uniform(-1.0, 1.0),
+                                rng.uniform(-1.0, 1.0),
+                                rng.uniform(-1.0, 1.0),
+                            ),
+                        );
+                        ExternalWrench::new(FrameId((k * 7 + 1) % frames), w, reference)
+                    })
+                    .collect();
+                let offset = (trial % 2 == 1).then_some(offset.as_slice());
+                let mut run = |world: bool| -> Result<Vec<f64>> {
+                    let (kin, aba) = (&mut ws.kin, &mut ws.aba);
+                    if world {
+                        aba_world_unchecked(model, kin, aba, &q, &qd, &tau, &f_ext, offset)?;
+                    } else {
+                        aba_local_unchecked(model, kin, aba, &q, &qd, &tau, &f_ext, offset)?;
+                    }
+                    Ok(ws.aba.qdd.as_slice().to_vec())
+                };
+                let (world, local) = (run(true), run(false));
+                // a model with a joint that moves no inertia is refused by both
+                let (Ok(world), Ok(local)) = (&world, &local) else {
+                    assert_eq!(world.is_err(), local.is_err(), "{world:?} vs {local:?}");
+                    continue;
+                };
+                let scale = local.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+                for (a, b) in world.iter().zip(local.iter()) {
+                    assert!((a - b).abs() <= 1e-10 * scale, "{a} vs {b} (scale {scale})");
+                }
+                compared += 1;
+            }
+        }
+        assert!(compared >= 150, "{compared} states compared");
+    }
 }
