@@ -12,7 +12,7 @@
 //! ```
 //! In `f64` the same three passes run in WORLD (base axes, base origin), as Pinocchio 3
 //! does: the articulated inertias and bias forces of a serial chain then add to the
-//! parent's without the congruence `X* Ia X*ᵀ` (see [`aba_unchecked`]); `f32` keeps the
+//! parent's without the congruence `X* Ia X*ᵀ`; `f32` keeps the
 //! body frames, whose numbers stay small.
 //!
 //! `M⁻¹`: the ABA-based algorithm of Carpentier (2018), as Pinocchio's `computeMinverse`,
