@@ -498,7 +498,9 @@ impl Robot {
     /// released, in parallel). Converged when |p_target − p| ≤ `tol` (m) and
     /// |log(R_target Rᵀ)| ≤ `tol` (rad), as the task asks; at most `max_iterations` per
     /// attempt, then up to `restarts` restarts from random configurations within the limits.
-    /// `q0`: the first attempt's start, (dof,) or (B, dof) (clamped into the limits); None:
+    /// Each step stays within the limits: an angle past a limit comes back by whole turns
+    /// where it fits (the same pose), else it is clamped onto the limit.
+    /// `q0`: the first attempt's start, (dof,) or (B, dof) (brought into the limits so); None:
     /// the midpoint of each joint's limits (0 for a joint without limits). `seed`: the
     /// restarts' seed (None: 0); target i of a batch uses `seed + i`, so a batch gives
     /// bit for bit the results of single solves with those seeds. Returns a
@@ -512,8 +514,8 @@ impl Robot {
     /// >>> import limbkin
     /// >>> arm = limbkin.robots.planar_2r(1.0, 1.0)
     /// >>> result = arm.ik([1.0, 1.0, 0.0], task="position")
-    /// >>> result.success, round(abs(float(result.q[1])), 9)
-    /// (True, 1.570796327)
+    /// >>> result.success, round(abs(float(result.q[1])), 7)  # the tolerance is 1e-9 m
+    /// (True, 1.5707963)
     /// >>> targets = arm.fk(arm.random_configuration(100, seed=1))[:, :3, 3]
     /// >>> batch = arm.ik(targets, task="position", seed=7)   # target i seeded with 7 + i
     /// >>> bool(batch.success.all()), batch.q.shape

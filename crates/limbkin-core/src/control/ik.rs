@@ -460,13 +460,20 @@ pub(crate) fn wrap_into_limits<T: Real, S: Storage>(model: &Model<T, S>, q: &mut
     let turn: T = nalgebra::convert(core::f64::consts::TAU);
     for (k, joint) in model.joints().iter().enumerate() {
         let l = &joint.limits;
-        if joint.kind == crate::model::joint::JointKind::Revolute {
-            while q[k] > l.upper && q[k] - turn >= l.lower {
-                q[k] -= turn;
-            }
-            while q[k] < l.lower && q[k] + turn <= l.upper {
-                q[k] += turn;
-            }
+        if joint.kind != crate::model::joint::JointKind::Revolute {
+            continue;
+        }
+        // the fewest whole turns that bring q to the near side of the limit it passed
+        // (computed, not looped: an angle of 1e20 rad would take forever, or never move)
+        let wrapped = if q[k] > l.upper {
+            q[k] - ((q[k] - l.upper) / turn).ceil() * turn
+        } else if q[k] < l.lower {
+            q[k] + ((l.lower - q[k]) / turn).ceil() * turn
+        } else {
+            continue;
+        };
+        if wrapped >= l.lower && wrapped <= l.upper {
+            q[k] = wrapped;
         }
     }
     clamp_to_limits(model, q);
@@ -514,5 +521,19 @@ mod tests {
         check([3.0, -7.0, -0.1], [2.9, -7.0 + TAU, 0.0]);
         // inside the limits: unchanged
         check([0.3, -6.0, 0.2], [0.3, -6.0, 0.2]);
+        // far outside: computed in one step (a loop of turns would take 10^19 of them at
+        // 1e20 rad, or never move, 2π being below the angle's rounding), and within the
+        // limits, a whole number of turns away (or on a limit)
+        let limits = [(-2.9, 2.9), (-TAU, TAU)];
+        for x in [12_345.678, -1e6, 1e6, 1e20, -1e20] {
+            let mut w = [x, x, 0.0];
+            wrap_into_limits(&model, &mut w);
+            for (k, (lo, hi)) in limits.into_iter().enumerate() {
+                assert!(lo <= w[k] && w[k] <= hi, "{x} -> {}", w[k]);
+                let turns = (x - w[k]) / TAU;
+                let whole = (turns - turns.round()).abs() < 1e-6 || x.abs() > 1e15;
+                assert!(whole || w[k] == lo || w[k] == hi, "{x} -> {}", w[k]);
+            }
+        }
     }
 }
