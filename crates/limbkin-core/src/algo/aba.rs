@@ -118,6 +118,23 @@ pub(crate) fn aba_unchecked<T: Real, S: Storage>(
     }
 }
 
+/// What both formulations start from: forward kinematics, and the external wrenches per
+/// body in its frame (into `aba.f_ext`); whether there are any.
+fn poses_and_external_wrenches<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    kin: &mut KinematicsData<T, S>,
+    aba: &mut AbaData<T, S>,
+    q: &[T],
+    f_ext: &[ExternalWrench<T>],
+) -> Result<bool> {
+    forward_kinematics_unchecked(model, kin, q);
+    let external = !f_ext.is_empty();
+    if external {
+        gather_external(model, kin, f_ext, &mut aba.f_ext)?;
+    }
+    Ok(external)
+}
+
 /// The WORLD passes of [`aba_unchecked`].
 fn aba_world_unchecked<T: Real, S: Storage>(
     model: &Model<T, S>,
@@ -129,11 +146,7 @@ fn aba_world_unchecked<T: Real, S: Storage>(
     f_ext: &[ExternalWrench<T>],
     tau_offset: Option<&[T]>,
 ) -> Result<()> {
-    forward_kinematics_unchecked(model, kin, q);
-    let external = !f_ext.is_empty();
-    if external {
-        gather_external(model, kin, f_ext, &mut aba.f_ext)?;
-    }
+    let external = poses_and_external_wrenches(model, kin, aba, q, f_ext)?;
     let joints = model.joints();
     let n = model.dof();
     let mut v = Motion::zero();
@@ -209,11 +222,7 @@ fn aba_local_unchecked<T: Real, S: Storage>(
     f_ext: &[ExternalWrench<T>],
     tau_offset: Option<&[T]>,
 ) -> Result<()> {
-    forward_kinematics_unchecked(model, kin, q);
-    let external = !f_ext.is_empty();
-    if external {
-        gather_external(model, kin, f_ext, &mut aba.f_ext)?;
-    }
+    let external = poses_and_external_wrenches(model, kin, aba, q, f_ext)?;
     let joints = model.joints();
     let n = model.dof();
     // v (and a in the last pass) stay in locals along the chain, as in RNEA
