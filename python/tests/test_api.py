@@ -497,18 +497,21 @@ def test_single_state_fast_path_equals_the_general_path(panda: Robot, method: st
 
 @pytest.mark.parametrize("method", METHODS)
 def test_single_state_results_are_ordinary_arrays_freed_with_them(panda: Robot, method: str) -> None:
-    """A single state's result is a fresh C-contiguous, aligned, writeable float64 array of
-    its own memory (not shared with any other result or input), and that memory goes back
-    with the array: 2,000 results made and dropped leave nothing allocated (tracemalloc
-    traces numpy's data allocations)."""
+    """A single state's result is a fresh C-contiguous, aligned, writeable float64 array that
+    owns its memory (no ``base``; not shared with any other result or input), and that
+    memory goes back with the array: of 2,000 results kept, every block is handed back when
+    they are dropped (the pool's count, ``result_memory.rs``), and nothing else stays
+    allocated (tracemalloc traces the array objects)."""
     import tracemalloc
 
+    pool = limbkin._limbkin._result_memory  # this thread's (blocks out, blocks kept, bytes kept)
     s = pick(states(panda, 1, seed=12), 0)
     a, b = compute(panda, method, s), compute(panda, method, s)
     if item_shape(panda, method) == ():
         return  # a Python float
     for x in (a, b):
         assert x.flags.c_contiguous and x.flags.aligned and x.flags.writeable
+        assert x.flags.owndata and x.base is None
         assert x.ctypes.data % 16 == 0
     assert not np.shares_memory(a, b) and not any(np.shares_memory(a, v) for v in s.values())
     want = a.copy()
@@ -519,18 +522,21 @@ def test_single_state_results_are_ordinary_arrays_freed_with_them(panda: Robot, 
     call = {1: lambda: f(args[0]), 2: lambda: f(args[0], args[1]),
             3: lambda: f(args[0], args[1], args[2])}[len(args)]  # fmt: skip
     call()  # warm: any one-time allocation happens here
+    out_before = pool()[0]
     tracemalloc.start()
     try:
         before = tracemalloc.take_snapshot()
         kept = [call() for _ in range(2000)]
-        held = sum(st.size for st in tracemalloc.take_snapshot().compare_to(before, "filename"))
+        held = pool()[0] - out_before
+        assert all(np.array_equal(x, want) for x in kept)
         del kept
         stats = tracemalloc.take_snapshot().compare_to(before, "traceback")
         after = sum(st.size for st in stats)
     finally:
         tracemalloc.stop()
-    assert held >= 2000 * want.nbytes, held  # the results' data is traced while kept ...
-    assert after < 4096, [(st.size, st.traceback.format()) for st in stats[:3]]  # ... and freed
+    assert held == 2000, held  # each result's data is a block of the pool while kept ...
+    assert pool()[0] == out_before  # ... and handed back with it
+    assert after < 4096, [(st.size, st.traceback.format()) for st in stats[:3]]
 
 
 # -------------------------------------------------------------------- configurations

@@ -304,10 +304,12 @@ pub fn overlaps(a: &[f64], b: &[f64]) -> bool {
 /// A new float64 array of `shape` whose entries are not initialized: for outputs of which
 /// every entry is written before Python sees them (the batched methods' rows). Skips
 /// numpy's zeroing, which for a large batch costs as much as computing FK: the first touch
-/// of fresh pages.
+/// of fresh pages. Small ones (a single state's result) get pooled memory
+/// ([`crate::result_memory`]).
 #[allow(unsafe_code)] // uninitialized memory, written in full by the caller
 pub fn uninit_output<'py>(py: Python<'py>, shape: &[usize]) -> Bound<'py, PyArrayDyn<f64>> {
     // SAFETY: f64 has no invalid bit patterns; the callers overwrite every entry (see
     // `Robot::per_row`), and an error drops the array before Python can read it.
-    unsafe { PyArrayDyn::new(py, shape, false) }
+    crate::result_memory::uninit_pooled(py, shape)
+        .unwrap_or_else(|| unsafe { PyArrayDyn::new(py, shape, false) })
 }

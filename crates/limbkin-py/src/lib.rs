@@ -13,6 +13,7 @@ mod human;
 mod kinematics;
 mod methods;
 mod progress;
+mod result_memory;
 mod robot;
 mod rotations;
 mod rows;
@@ -41,6 +42,11 @@ fn _limbkin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rotations::rotation_to_quaternion, m)?)?;
     m.add_function(wrap_pyfunction!(rotations::rpy_to_rotation, m)?)?;
     m.add_function(wrap_pyfunction!(rotations::quaternion_to_rotation, m)?)?;
+    // not in __all__: this thread's pool of result memory, for the tests
+    m.setattr(
+        "_result_memory",
+        wrap_pyfunction!(result_memory::_result_memory, m)?,
+    )?;
     builtin::register(m)?;
     human::register(m)?;
     errors::register(m)?;
