@@ -95,6 +95,8 @@ pub struct CrbaData<T: Real, S: Storage> {
     /// The columns `Ic_k S_k`, carried from link to link (the CRBA in DH frames); the
     /// bodies' wrenches between the two passes of the RNEA in DH frames.
     pub dh_wrench: S::Jacobian<T>,
+    /// The links' DH frames `F_k` in the base frame (`M⁻¹` in DH frames).
+    pub dh_pose: S::Joints<SE3<T>>,
 }
 
 /// Articulated-body algorithm, in WORLD (base axes, base origin; see `algo::aba`); in body
@@ -227,6 +229,7 @@ impl<T: Real, S: Storage> Workspace<T, S> {
                 dh_sin: vector(n),
                 dh_d: vector(n),
                 dh_wrench: jacobian(n),
+                dh_pose: list(n, SE3::identity()),
             },
             aba: AbaData {
                 c: list(b, Motion::zero()),

@@ -31,17 +31,20 @@
 //! M⁻¹[j, i] = M⁻¹[i, j]
 //! ```
 
+use super::dh_steps::{dh_chain, link_angles};
 use super::external::{gather_external, ExternalWrench};
-use super::jacobian::world_columns;
+use super::jacobian::{set_column, world_columns};
 use super::kinematics::forward_kinematics_unchecked;
 use crate::error::{check_state, check_vector, Error, Result};
-use crate::model::joint::Joint;
+use crate::model::joint::{Joint, JointKind};
 use crate::model::Model;
-use crate::spatial::{force::Force, inertia::mul_matrix6, motion::Motion, se3::SE3};
+use crate::spatial::inertia::{mul_matrix6, OriginInertia};
+use crate::spatial::sym6::Sym6;
+use crate::spatial::{force::Force, motion::Motion, se3::SE3};
 use crate::storage::{JacobianBuf, MatrixBuf, Storage, VectorBuf};
-use crate::workspace::{AbaData, KinematicsData, Workspace};
+use crate::workspace::{AbaData, JacobianData, KinematicsData, MinvData, Workspace};
 use crate::Real;
-use nalgebra::Matrix6;
+use nalgebra::{Matrix3, Matrix6, Vector3};
 
 /// The error when a joint moves nothing with mass or inertia (and has no armature).
 const NO_INERTIA: &str =
@@ -348,18 +351,75 @@ fn check_forward_inputs<T: Real, S: Storage>(
 ///
 /// The articulated inertias are accumulated in WORLD (base axes, base origin), as
 /// Pinocchio 3 does: there `U_i = IA_i J_i`, `D_i = J_iᵀ U_i`, and a child's `IA − U Uᵀ / D`
-/// is added to its parent's without any transform.
+/// is added to its parent's without any transform. With the model's DH frames, the poses
+/// come from their chain (`ws.crba.dh_pose`; each link's inertia is kept about its DH
+/// frame's origin) and the joint poses of `ws.kin` are not written; otherwise from forward
+/// kinematics.
 #[doc(alias = "computeMinverse")]
 pub fn minv<'w, T: Real, S: Storage>(
     model: &Model<T, S>,
     ws: &'w mut Workspace<T, S>,
     q: &[T],
 ) -> Result<&'w S::Matrix<T>> {
-    let n = model.dof();
     check_state(model, ws, q)?;
-    let (kin, jac, aba, out) = (&mut ws.kin, &mut ws.jac, &mut ws.aba, &mut ws.minv);
-    forward_kinematics_unchecked(model, kin, q);
-    world_columns(model, kin, jac, n);
+    minv_checked(model, ws, q, model.has_dh_frames())?;
+    Ok(&ws.minv.minv)
+}
+
+/// [`minv`] on a checked `q`, with the poses from the DH chain (`dh`, which the model
+/// must have) or from forward kinematics.
+fn minv_checked<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &mut Workspace<T, S>,
+    q: &[T],
+    dh: bool,
+) -> Result<()> {
+    let n = model.dof();
+    let joints = model.joints();
+    if dh {
+        let crba = &mut ws.crba;
+        let (cos, sin, d) = (
+            crba.dh_cos.as_mut_slice(),
+            crba.dh_sin.as_mut_slice(),
+            crba.dh_d.as_mut_slice(),
+        );
+        link_angles(joints, q, cos, sin, d);
+        let (poses, world) = (&mut crba.dh_pose, &mut ws.jac.world_jacobian);
+        dh_chain(joints, (cos, sin, d), |k, r, o| {
+            let z = Vector3::new(r[2][0], r[2][1], r[2][2]);
+            let o = Vector3::new(o[0], o[1], o[2]);
+            let column = match joints[k].kind {
+                JointKind::Revolute => Motion::new(o.cross(&z), z),
+                JointKind::Prismatic => Motion::new(z, Vector3::zeros()),
+            };
+            set_column(world, k, &column);
+            poses[k] = SE3::new(Matrix3::from_fn(|i, c| r[c][i]), o);
+        });
+        let poses = &ws.crba.dh_pose;
+        minv_passes(model, &ws.jac, &mut ws.aba, &mut ws.minv, |k| {
+            joints[k].dh.body.transformed(&poses[k])
+        })
+    } else {
+        forward_kinematics_unchecked(model, &mut ws.kin, q);
+        world_columns(model, &ws.kin, &mut ws.jac, n);
+        let poses = &ws.kin.o_m_i;
+        minv_passes(model, &ws.jac, &mut ws.aba, &mut ws.minv, |k| {
+            joints[k].inertia.at_origin_of(&poses[k + 1])
+        })
+    }
+}
+
+/// The two passes of [`minv`] (the module documentation), from the WORLD Jacobian
+/// `jac.world_jacobian` and each link's inertia about the base origin in base axes,
+/// `world_inertia(k)` (`oX_k* I_k oX_kᵀ`).
+fn minv_passes<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    jac: &JacobianData<T, S>,
+    aba: &mut AbaData<T, S>,
+    out: &mut MinvData<T, S>,
+    world_inertia: impl Fn(usize) -> OriginInertia<T>,
+) -> Result<()> {
+    let n = model.dof();
     let joints = model.joints();
     // every buffer through its storage: 6-entry columns of the 6 × n ones, and M⁻¹'s entry
     // (r, c) at c · ld + r (index arithmetic was a third of the instructions through the
@@ -373,17 +433,14 @@ pub fn minv<'w, T: Real, S: Storage>(
     let dot = |a: &[T; 6], b: &[T]| {
         (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) + (a[3] * b[3] + a[4] * b[4] + a[5] * b[5])
     };
-    // the articulated inertia of the subtree of joint i, WORLD
-    let mut ia = Matrix6::zeros();
+    // the articulated inertia of the subtree of joint i, WORLD (symmetric: its upper
+    // triangle)
+    let mut ia = Sym6::zero();
     for k in (0..n).rev() {
         let joint = &joints[k];
-        joint
-            .inertia
-            .at_origin_of(&kin.o_m_i[k + 1])
-            .add_to_matrix(&mut ia);
+        ia.add_inertia(&world_inertia(k));
         let jk = six(&j[6 * k..]);
-        let u = mul_matrix6(&ia, &nalgebra::Vector6::from_column_slice(&jk));
-        let u: [T; 6] = core::array::from_fn(|r| u[r]);
+        let u = ia.mul(&jk);
         let d = dot(&jk, &u) + joint.armature;
         if !d.is_finite() || d <= T::zero() {
             return Err(Error::Singular(NO_INERTIA));
@@ -392,10 +449,9 @@ pub fn minv<'w, T: Real, S: Storage>(
         let d_inv = T::one() / d;
         uw[6 * k..6 * k + 6].copy_from_slice(&u);
         m[k * ld + k] = d_inv;
+        let u_over_d = u.map(|x| x * d_inv);
         let (fk, after) = f[6 * k..].split_at_mut(6);
-        for (x, &ur) in fk.iter_mut().zip(&u) {
-            *x = ur * d_inv;
-        }
+        fk.copy_from_slice(&u_over_d);
         // for the joints c after k: M⁻¹[k, c] = -D⁻¹ J_kᵀ F[:, c], then F[:, c] += U_k M⁻¹[k, c]
         for (c, fc) in (k + 1..n).zip(after.chunks_exact_mut(6)) {
             let mkc = -d_inv * dot(&jk, fc);
@@ -405,12 +461,7 @@ pub fn minv<'w, T: Real, S: Storage>(
             }
         }
         // IA_{i-1} = I_{i-1} + IA_i − U_i U_iᵀ / D_i
-        for c in 0..6 {
-            let uc = u[c] * d_inv;
-            for r in 0..6 {
-                ia[(r, c)] -= u[r] * uc;
-            }
-        }
+        ia.sub_outer(&u, &u_over_d);
     }
     for k in 0..n {
         let jk = six(&j[6 * k..]);
@@ -439,7 +490,7 @@ pub fn minv<'w, T: Real, S: Storage>(
             m[c * ld + r] = m[r * ld + c];
         }
     }
-    Ok(&ws.minv.minv)
+    Ok(())
 }
 
 #[cfg(test)]
@@ -511,6 +562,34 @@ mod tests {
                 for (a, b) in world.iter().zip(local.iter()) {
                     assert!((a - b).abs() <= 1e-10 * scale, "{a} vs {b} (scale {scale})");
                 }
+                compared += 1;
+            }
+        }
+        assert!(compared >= 150, "{compared} states compared");
+    }
+
+    /// `M⁻¹` with the poses of the DH chain against `M⁻¹` with those of forward
+    /// kinematics, on the built-in arms and random chains (every one of which has DH
+    /// frames: the test fails if none had).
+    #[test]
+    fn minv_from_dh_frames_equals_minv_from_forward_kinematics() {
+        let mut rng = SplitMix64::new(31);
+        let (models, _) = models_with_random_chains(&mut rng, 40);
+        let mut compared = 0;
+        for model in models.iter().filter(|m| m.has_dh_frames()) {
+            let n = model.dof();
+            let mut ws = Workspace::new(model);
+            for _ in 0..4 {
+                let q: Vec<f64> = (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect();
+                let mut run =
+                    |dh: bool| minv_checked(model, &mut ws, &q, dh).map(|()| ws.minv.minv.clone());
+                let (dh, fk) = (run(true), run(false));
+                let (Ok(dh), Ok(fk)) = (&dh, &fk) else {
+                    assert_eq!(dh.is_err(), fk.is_err(), "{dh:?} vs {fk:?}");
+                    continue;
+                };
+                let scale = fk.amax().max(1.0);
+                assert!((dh - fk).amax() <= 1e-10 * scale, "{dh} vs {fk}");
                 compared += 1;
             }
         }

@@ -227,6 +227,35 @@ impl<T: Real> OriginInertia<T> {
 }
 
 impl<T: Real> OriginInertia<T> {
+    /// The same inertia expressed in frame `a` (`a_m_b = aMb = (R, p)`, `self` in `b`), by
+    /// its moments about `a`'s origin: with `g = R h`, `h_a = g + m p` and
+    /// `I_a = R I_o Rᵀ + (2 p·g + m p·p) E − (g pᵀ + p gᵀ + m p pᵀ)`
+    /// (`Σ mᵢ [rᵢ']×ᵀ[rᵢ']×` for `rᵢ' = R rᵢ + p`; no centre of mass needed, so a massless
+    /// body with rotational inertia moves too).
+    #[inline]
+    pub fn transformed(&self, a_m_b: &SE3<T>) -> Self {
+        let (p, m) = (&a_m_b.translation, self.mass);
+        let g = mat3::mul_vec(&a_m_b.rotation, &self.first_moment);
+        let mp = p * m;
+        let mut rotational = rotate_symmetric(&a_m_b.rotation, &self.rotational);
+        let s = (g + g).dot(p) + mp.dot(p);
+        for c in 0..3 {
+            for r in 0..c {
+                let x = rotational[(r, c)] - (g[r] * p[c] + p[r] * g[c] + mp[r] * p[c]);
+                rotational[(r, c)] = x;
+                rotational[(c, r)] = x;
+            }
+            rotational[(c, c)] += s - (g[c] * p[c] + p[c] * g[c] + mp[c] * p[c]);
+        }
+        Self {
+            mass: m,
+            first_moment: g + mp,
+            rotational,
+        }
+    }
+}
+
+impl<T: Real> OriginInertia<T> {
     /// Adds the 6×6 matrix `[[m E, −[h]×], [[h]×, I_o]]` to `m`.
     #[inline]
     pub fn add_to_matrix(&self, m: &mut Matrix6<T>) {
@@ -270,4 +299,64 @@ impl<T: Real> core::ops::AddAssign for OriginInertia<T> {
 #[inline]
 pub(crate) fn mul_matrix6<T: Real>(m: &Matrix6<T>, v: &Vector6<T>) -> Vector6<T> {
     Vector6::from_fn(|r, _| (0..6).fold(T::zero(), |acc, c| acc + m[(r, c)] * v[c]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+    use nalgebra::{Rotation3, Unit};
+
+    fn random_pose(rng: &mut SplitMix64) -> SE3<f64> {
+        let mut v = || {
+            Vector3::new(
+                rng.uniform(-2.0, 2.0),
+                rng.uniform(-2.0, 2.0),
+                rng.uniform(-2.0, 2.0),
+            )
+        };
+        let axis = Unit::new_normalize(v());
+        let angle = v().x * 1.5;
+        SE3::new(Rotation3::from_axis_angle(&axis, angle).into_inner(), v())
+    }
+
+    /// Moving an inertia given about its frame's origin equals moving it by its centre of
+    /// mass (the two forms of the parallel-axis theorem), and two moves compose; a massless
+    /// body keeps its rotational inertia, turned.
+    #[test]
+    fn transformed_origin_inertia_matches_the_centre_of_mass_form() {
+        let mut rng = SplitMix64::new(5);
+        for _ in 0..200 {
+            let mass = rng.uniform(0.0, 5.0);
+            let com = Vector3::new(
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+            );
+            let a = Matrix3::from_fn(|_, _| rng.uniform(-1.0, 1.0));
+            let inertia = Inertia::new(mass, com, a * a.transpose() + Matrix3::identity() * 0.1);
+            let (x, y) = (random_pose(&mut rng), random_pose(&mut rng));
+            let want = inertia.at_origin_of(&x);
+            let got = inertia.at_origin().transformed(&x);
+            let close = |p: &OriginInertia<f64>, q: &OriginInertia<f64>| {
+                (p.mass - q.mass).abs() < 1e-12
+                    && (p.first_moment - q.first_moment).amax() < 1e-12
+                    && (p.rotational - q.rotational).amax() < 1e-11
+                    && p.rotational == p.rotational.transpose()
+            };
+            assert!(close(&got, &want), "{got:?} vs {want:?}");
+            let twice = inertia.at_origin().transformed(&y).transformed(&x);
+            assert!(close(&twice, &inertia.at_origin_of(&x.compose(&y))));
+        }
+        let spinner = OriginInertia {
+            mass: 0.0,
+            first_moment: Vector3::zeros(),
+            rotational: Matrix3::from_diagonal(&Vector3::new(1.0, 2.0, 3.0)),
+        };
+        let x = random_pose(&mut rng);
+        let moved = spinner.transformed(&x);
+        let want = x.rotation * spinner.rotational * x.rotation.transpose();
+        assert!(moved.mass == 0.0 && moved.first_moment == Vector3::zeros());
+        assert!((moved.rotational - want).amax() < 1e-14);
+    }
 }

@@ -11,3 +11,4 @@ pub mod se3;
 #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
 pub(crate) mod simd;
 pub mod sincos;
+pub(crate) mod sym6;
