@@ -1,12 +1,16 @@
 """limbkin vs Pinocchio (and dynibo, if installed) from Python, same states, one run.
 
 Usage: ``python benches/compare.py [--states N] [--batch B] [--rounds R] [--json PATH]
-[--no-rust]`` (``make compare``).
+[--no-rust] [--verbose]`` (``make compare``).
 
 For each robot (example-robot-data's UR5, Panda arm and xArm7) and algorithm, the
 libraries compute the same N random states (every entry of q, q̇, q̈ uniform in [-1, 1],
 generated ahead), in alternating rounds; each figure is the median over the rounds of
-the mean time per call of one loop over all states.
+the mean time per call of one loop over all states. Within a round the single-call loops
+run on one CPU in the order Pinocchio, limbkin, limbkin ``out=``, (dynibo,) limbkin
+``out=``, limbkin, Pinocchio, and a round's ratio is that of the sums, so that a drift of
+the machine's speed during the round cancels (this VM's speed drifts by 2× within
+seconds); the ratio printed is the median of the rounds' ratios.
 
 - **single**: one state per call (``robot.fk(q)``; Pinocchio's ``pin.forwardKinematics``
   + ``pin.updateFramePlacement``, …), limbkin also with ``out=`` (a preallocated result).
@@ -27,6 +31,7 @@ checked against Pinocchio's on a few states (1e-9), so the loops time the same m
 from __future__ import annotations
 
 import argparse
+import contextlib
 import datetime
 import json
 import os
@@ -37,7 +42,7 @@ import sys
 import time
 import warnings
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, Iterator, List, Optional, Tuple
 
 import numpy as np
 import pinocchio as pin
@@ -83,6 +88,21 @@ def batch_call_time(fn: Loop, calls: int) -> float:
         fn()
         times.append((time.perf_counter() - t0) / calls * 1e6)
     return statistics.median(times)
+
+
+@contextlib.contextmanager
+def one_cpu() -> Iterator[None]:
+    """The calling thread on one CPU (the last it may use) for the block; threads made
+    before (the batches' workers) keep theirs."""
+    if not hasattr(os, "sched_setaffinity"):
+        yield
+        return
+    allowed = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, {max(allowed)})
+    try:
+        yield
+    finally:
+        os.sched_setaffinity(0, allowed)
 
 
 class RustServer:
@@ -281,6 +301,7 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--json", type=Path, default=ROOT / "benches" / "results" / "latest.json")
     ap.add_argument("--no-rust", action="store_true", help="skip the single-thread Rust reference")
+    ap.add_argument("--verbose", action="store_true", help="print every round's single-call loop times")
     args = ap.parse_args()
     n, batch, rounds = args.states, min(args.batch, args.states), args.rounds
     load = os.getloadavg()[0]
@@ -307,9 +328,26 @@ def main() -> None:
         for _ in range(rounds):
             for c in cases:
                 t: Dict[str, float] = {}
-                for kind, fn, calls in [("pin", c.pin_loop, n), ("single", c.lk_single, n), ("out", c.lk_out, n),
-                                        ("dynibo", c.dyn_loop, n), ("batch_cold", c.lk_batch, batch),
-                                        ("batch", c.lk_batch, batch), ("batch_out", c.lk_batch_out, batch)]:
+                # single calls in the order pin, limbkin, limbkin out=, (dynibo,) out=, limbkin,
+                # pin on one CPU: a drift of the machine's speed during the sequence cancels in
+                # the ratios of the sums (as ABBA bursts do in make bench-cpp), and a loop
+                # cannot move between CPUs half-way
+                with one_cpu():
+                    seq = [("pin", c.pin_loop), ("single", c.lk_single), ("out", c.lk_out),
+                           ("dynibo", c.dyn_loop), ("out", c.lk_out), ("single", c.lk_single),
+                           ("pin", c.pin_loop)]
+                    runs: Dict[str, List[float]] = {}
+                    for kind, fn in seq:
+                        if fn is not None:
+                            runs.setdefault(kind, []).append(mean_call_time(fn, n))
+                if args.verbose:
+                    print(f"  {rid} {c.name}: " + ", ".join(
+                        f"{k} {' '.join(f'{x:.3f}' for x in v)}" for k, v in runs.items()))
+                for kind, values in runs.items():
+                    t[kind] = statistics.fmean(values)
+                    samples.setdefault((c.name, kind), []).append(t[kind])
+                for kind, fn, calls in [("batch_cold", c.lk_batch, batch), ("batch", c.lk_batch, batch),
+                                        ("batch_out", c.lk_batch_out, batch)]:
                     if fn is not None:
                         timer = batch_call_time if kind in ("batch", "batch_out") else mean_call_time
                         t[kind] = timer(fn, calls)
@@ -340,7 +378,9 @@ def main() -> None:
             dy = med.get((c.name, "dynibo"))
             ratio, ratio_out = med[(c.name, "ratio")], med[(c.name, "ratio_out")]
             rows[c.name] = {"pinocchio_us": p, "limbkin_us": s, "limbkin_out_us": o, "dynibo_us": dy,
-                            "ratio": ratio, "ratio_out": ratio_out, "batch_us_per_state": med[(c.name, "batch")],
+                            "ratio": ratio, "ratio_out": ratio_out,
+                            "ratio_rounds": samples[(c.name, "ratio")],
+                            "ratio_out_rounds": samples[(c.name, "ratio_out")], "batch_us_per_state": med[(c.name, "batch")],
                             "batch_out_us_per_state": med[(c.name, "batch_out")],
                             "batch_cold_us_per_state": med[(c.name, "batch_cold")], "rust_single_thread_us": r,
                             "batch_vs_rust": vr}

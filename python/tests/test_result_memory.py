@@ -18,7 +18,7 @@ from limbkin import Robot
 pool = limbkin._limbkin._result_memory
 #: result_memory.rs: the largest pooled block and the bytes a thread keeps
 POOLED = 4096
-CACHE_LIMIT = 8 << 20
+CACHE_LIMIT = 32 << 20
 
 
 def handler_name(a: np.ndarray) -> str:
@@ -57,11 +57,14 @@ def test_blocks_are_reused_and_the_kept_bytes_are_capped(ur5: Robot) -> None:
     results = [ur5.fk(q) for _ in range(100)]
     assert pool()[1] == kept1 - 100 and pool()[2] < bytes1
     del results
-    # 60,000 results in blocks of 144 bytes (8.6 MB): freed, at most CACHE_LIMIT is kept
-    results = [ur5.fk(q) for _ in range(60_000)]
+    # 10,000 results of 31 poses (blocks of 3,984 bytes: 40 MB): freed, at most CACHE_LIMIT
+    # is kept
+    q31 = np.zeros((31, 6))
+    results = [ur5.fk(q31) for _ in range(10_000)]
+    assert handler_name(results[0]) == "limbkin_results"
     del results
     _, _, kept_bytes = pool()
-    assert 0 < kept_bytes <= CACHE_LIMIT
+    assert CACHE_LIMIT - POOLED < kept_bytes <= CACHE_LIMIT
 
 
 def test_resize_copy_pickle_and_views_of_a_pooled_result(ur5: Robot) -> None:

@@ -19,7 +19,8 @@
 //! A block is `HEADER` bytes holding its total size, then the data (16-byte aligned).
 //! Sizes are rounded up to a multiple of [`CLASS`]; totals up to [`POOLED`] are pooled,
 //! larger ones (never made here: big results keep numpy's own memory) are plain
-//! allocations. A thread keeps at most [`CACHE_LIMIT`] bytes of free blocks; more is freed.
+//! allocations. A thread keeps at most [`CACHE_LIMIT`] (32 MiB) of free blocks, freed when
+//! the thread ends; beyond that a block goes back to the system.
 
 // An allocator and numpy's C API: raw blocks, handler callbacks, array fields. Each unsafe
 // operation states its contract; nothing unsafe leaves this module but `uninit_pooled`'s
@@ -46,8 +47,11 @@ const CLASS: usize = 16;
 const CLASSES: usize = 256;
 /// Largest pooled block (4 KiB: a 22 × 22 matrix of f64).
 pub(crate) const POOLED: usize = CLASS * CLASSES;
-/// Free bytes a thread keeps for reuse.
-const CACHE_LIMIT: usize = 8 << 20;
+/// Free bytes a thread keeps for reuse. Blocks of one size serve only that size, so the
+/// limit must hold every size a loop of results uses at its peak: `make compare` keeps
+/// 10,000 results of each of 8 sizes alive in turn (16 MB); with 8 MiB, the sizes used
+/// last found the cache full of the others' blocks and went back to `malloc`.
+const CACHE_LIMIT: usize = 32 << 20;
 /// Alignment of every block (and so of the data, `HEADER` being a multiple of it).
 const ALIGN: usize = 16;
 
