@@ -3,9 +3,9 @@
 
 use crate::batch::run2;
 use crate::convert::{batched_shape, uninit_output, vectors};
-use crate::declare::{write_pose, write_row_major, Array, ParseOption};
+use crate::declare::{write_pose, Array, ParseOption};
 use crate::robot::Robot;
-use limbkin_core::algo::jacobian::frame_jacobian;
+use limbkin_core::algo::jacobian::frame_jacobian_row_major;
 use limbkin_core::FrameId;
 use numpy::PyArrayMethods;
 use pyo3::prelude::*;
@@ -42,10 +42,11 @@ impl Robot {
                 (p.as_slice_mut()?, 16),
                 (j.as_slice_mut()?, 6 * dof),
                 |model, ws, i, pose, jac| {
-                    let jacobian =
-                        frame_jacobian(model, ws, &qs[i * dof..(i + 1) * dof], frame, reference)?;
-                    write_row_major(jacobian.as_slice(), 6, dof, jac);
-                    write_pose(&ws.kin.o_m_f[frame.0], pose);
+                    let q = &qs[i * dof..(i + 1) * dof];
+                    write_pose(
+                        frame_jacobian_row_major(model, ws, q, frame, reference, jac)?,
+                        pose,
+                    );
                     Ok(())
                 },
             )?;

@@ -21,7 +21,7 @@ use limbkin_core::algo::coriolis::{coriolis_matrix, lagrange_torques};
 use limbkin_core::algo::crba::crba;
 use limbkin_core::algo::energy::{kinetic_energy, kinetic_energy_per_body, potential_energy};
 use limbkin_core::algo::jacobian::{
-    analytic_jacobian, frame_jacobian, frame_jacobian_time_variation, frame_velocity,
+    analytic_jacobian, frame_jacobian_row_major, frame_jacobian_time_variation, frame_velocity,
 };
 use limbkin_core::algo::kinematics::{forward_kinematics, frame_placement};
 use limbkin_core::algo::passive::passive_torques;
@@ -48,7 +48,7 @@ batched_methods! {
     /// and angular velocity in base axes (the lecture's J); "local": the same in the frame's
     /// axes; "world": spatial twist at the base origin (Pinocchio's WORLD).
     fn jacobian(q; frame: FrameId = None, reference: Reference = "local_world_aligned") -> [6, dof]
-        = |m, ws| frame_jacobian(m, ws, q, frame, reference);
+        = |m, ws, out| frame_jacobian_row_major(m, ws, q, frame, reference, out).map(|_| ());
 
     /// jacobian_dot(q, qd, frame=None, reference="local_world_aligned", out=None) -> (6, dof) or (B, 6, dof)
     ///

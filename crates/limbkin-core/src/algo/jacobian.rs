@@ -145,6 +145,116 @@ pub(crate) fn frame_jacobian_checked<T: Real, S: Storage>(
     zero_columns(&mut jac.jacobian, parent);
 }
 
+/// The pose of frame `f` from the DH chain's last link (`R` by columns `r`, origin `p`),
+/// the frame's parent joint being `joint`: `F_k · (joint in F_k) · (f in joint)`.
+#[inline(always)]
+fn pose_from_chain<T: Real>(
+    r: &[[T; 3]; 3],
+    p: &[T; 3],
+    joint: &crate::model::joint::Joint<T>,
+    f: &crate::model::frame::Frame<T>,
+) -> SE3<T> {
+    let last = SE3::new(
+        nalgebra::Matrix3::from_fn(|i, c| r[c][i]),
+        Vector3::new(p[0], p[1], p[2]),
+    );
+    last.compose(&joint.dh.joint_in_dh.compose(&f.placement))
+}
+
+/// [`frame_jacobian`] written into `out` row-major (C order: entry `(r, c)` at
+/// `r · dof + c`, numpy's layout; `out` has `6 · dof` entries), returning the frame's pose
+/// (also in `ws.kin.o_m_f[frame]`).
+///
+/// With the model's DH frames and [`Reference::LocalWorldAligned`] — the lecture's
+/// `J_k = [z_k × (o_n − o_k); z_k]` (revolute), `[z_k; 0]` (prismatic) — the rows come
+/// straight from the DH chain with no 6 × dof matrix in between: the chain writes each
+/// joint's `o_k` and `z_k` (origin and axis of its DH frame, in base axes) into its column,
+/// and once the frame's origin `o_n` is known a second pass turns the linear part into
+/// `(o_k − o_n) × z_k`. Otherwise it is [`frame_jacobian`], transposed into `out`. The two
+/// agree to rounding (`(o_k − o_n) × z_k` against `o_k × z_k − o_n × z_k`).
+///
+/// # Example: the lecture's planar 2R arm, `l1 = l2 = 1`, at `q = (0, 0)`
+/// ```
+/// use limbkin_core::{DhConvention, DhJoint, Model, Workspace, Reference};
+/// use limbkin_core::algo::jacobian::frame_jacobian_row_major;
+/// let rows = [DhJoint::revolute(1.0, 0.0, 0.0, 0.0), DhJoint::revolute(1.0, 0.0, 0.0, 0.0)];
+/// let model: Model<f64> = Model::from_dh(&rows, DhConvention::Standard, None, None).unwrap();
+/// let mut ws = Workspace::new(&model);
+/// let mut j = [0.0; 12];
+/// let pose = frame_jacobian_row_major(&model, &mut ws, &[0.0, 0.0], model.tip(),
+///     Reference::LocalWorldAligned, &mut j).unwrap();
+/// assert_eq!(pose.translation.x, 2.0);
+/// // rows vy = (l1 c1 + l2 c12, l2 c12) and ωz = (1, 1)
+/// assert_eq!((j[2], j[3], j[10], j[11]), (2.0, 1.0, 1.0, 1.0));
+/// ```
+pub fn frame_jacobian_row_major<'w, T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &'w mut Workspace<T, S>,
+    q: &[T],
+    frame: FrameId,
+    reference: Reference,
+    out: &mut [T],
+) -> Result<&'w SE3<T>> {
+    let f = model.frame(frame)?;
+    check_state(model, ws, q)?;
+    let n = model.dof();
+    if out.len() != 6 * n {
+        return Err(Error::DimensionMismatch {
+            argument: "out",
+            expected: 6 * n,
+            got: out.len(),
+        });
+    }
+    let parent = f.parent;
+    if parent == 0 || !model.has_dh_frames() || reference != Reference::LocalWorldAligned {
+        frame_jacobian_checked(model, ws, q, frame, reference);
+        let j = ws.jac.jacobian.as_slice();
+        for (c, column) in j[..6 * n].chunks_exact(6).enumerate() {
+            for (r, &x) in column.iter().enumerate() {
+                out[r * n + c] = x;
+            }
+        }
+        return Ok(&ws.kin.o_m_f[frame.0]);
+    }
+    use crate::algo::dh_steps::{dh_chain, link_angles};
+    use crate::storage::VectorBuf;
+    let joints = &model.joints()[..parent];
+    let dh = &mut ws.crba;
+    let (cos, sin, d) = (
+        &mut dh.dh_cos.as_mut_slice()[..parent],
+        &mut dh.dh_sin.as_mut_slice()[..parent],
+        &mut dh.dh_d.as_mut_slice()[..parent],
+    );
+    link_angles(joints, &q[..parent], cos, sin, d);
+    let (rows, rest) = out.split_at_mut(3 * n);
+    let (vx, rows) = rows.split_at_mut(n);
+    let (vy, vz) = rows.split_at_mut(n);
+    let (wx, rest) = rest.split_at_mut(n);
+    let (wy, wz) = rest.split_at_mut(n);
+    let (r, p) = dh_chain(joints, (cos, sin, d), |k, r, o| {
+        (vx[k], vy[k], vz[k]) = (o[0], o[1], o[2]);
+        (wx[k], wy[k], wz[k]) = (r[2][0], r[2][1], r[2][2]);
+    });
+    let pose = pose_from_chain(&r, &p, &joints[parent - 1], f);
+    let o_n = pose.translation;
+    for (k, joint) in joints.iter().enumerate() {
+        let z = Vector3::new(wx[k], wy[k], wz[k]);
+        let v = match joint.kind {
+            JointKind::Revolute => (Vector3::new(vx[k], vy[k], vz[k]) - o_n).cross(&z),
+            JointKind::Prismatic => {
+                (wx[k], wy[k], wz[k]) = (T::zero(), T::zero(), T::zero());
+                z
+            }
+        };
+        (vx[k], vy[k], vz[k]) = (v.x, v.y, v.z);
+    }
+    for row in [vx, vy, vz, wx, wy, wz] {
+        row[parent..].fill(T::zero());
+    }
+    ws.kin.o_m_f[frame.0] = pose;
+    Ok(&ws.kin.o_m_f[frame.0])
+}
+
 /// The WORLD columns of the joints that move `frame` (into `ws.jac.world_jacobian`) and
 /// the frame's pose (also into `ws.kin.o_m_f[frame]`), on checked inputs. With the model's
 /// DH frames, from the chain in those: joint `k`'s column is `[o_k × z_k; z_k]` (revolute)
@@ -179,11 +289,7 @@ fn columns_and_pose<T: Real, S: Storage>(
             };
             set_column(world, k, &s);
         });
-        let last = SE3::new(
-            nalgebra::Matrix3::from_fn(|i, c| r[c][i]),
-            Vector3::new(p[0], p[1], p[2]),
-        );
-        last.compose(&joints[parent - 1].dh.joint_in_dh.compose(&f.placement))
+        pose_from_chain(&r, &p, &joints[parent - 1], f)
     } else {
         forward_kinematics_unchecked(model, &mut ws.kin, q);
         world_columns(model, &ws.kin, &mut ws.jac, parent);
@@ -371,6 +477,29 @@ mod tests {
                             .unwrap()
                             .clone();
                         assert_eq!(ws.kin.o_m_f[f], pose, "{} frame {f}", model.name());
+                        // row-major, straight from the chain for LWA: to rounding, and the
+                        // pose bit for bit
+                        let mut rows = alloc::vec![f64::NAN; 6 * n];
+                        let p = *frame_jacobian_row_major(
+                            model, &mut ws, &q, frame, reference, &mut rows,
+                        )
+                        .unwrap();
+                        assert_eq!(p, pose, "{} frame {f}", model.name());
+                        for r in 0..6 {
+                            for c in 0..n {
+                                let (got, want) = (rows[r * n + c], j[(r, c)]);
+                                let exact = reference != Reference::LocalWorldAligned;
+                                assert!(
+                                    if exact {
+                                        got == want
+                                    } else {
+                                        (got - want).abs() <= 1e-12
+                                    },
+                                    "{} frame {f} {reference:?} ({r}, {c}): {got} vs {want}",
+                                    model.name()
+                                );
+                            }
+                        }
                         frame_jacobian_unchecked(
                             model,
                             &mut ws.kin,
@@ -397,5 +526,47 @@ mod tests {
             "{with_dh} of {}",
             models.len()
         );
+    }
+
+    /// The row-major output's length is checked, and a frame on the base has a zero
+    /// Jacobian.
+    #[test]
+    fn row_major_output_length_and_base_frame() {
+        let model = crate::robots::by_name::<f64, crate::Heap>("ur5", &[])
+            .expect("built in")
+            .expect("a model");
+        let mut ws = Workspace::new(&model);
+        let q = [0.3; 6];
+        let mut short = [0.0; 35];
+        let err = frame_jacobian_row_major(
+            &model,
+            &mut ws,
+            &q,
+            model.tip(),
+            Reference::LocalWorldAligned,
+            &mut short,
+        )
+        .unwrap_err();
+        assert!(matches!(
+            err,
+            Error::DimensionMismatch {
+                argument: "out",
+                expected: 36,
+                got: 35
+            }
+        ));
+        let base = FrameId(0);
+        assert_eq!(model.frames()[0].parent, 0);
+        let mut rows = [f64::NAN; 36];
+        frame_jacobian_row_major(
+            &model,
+            &mut ws,
+            &q,
+            base,
+            Reference::LocalWorldAligned,
+            &mut rows,
+        )
+        .unwrap();
+        assert!(rows.iter().all(|&x| x == 0.0));
     }
 }
