@@ -73,12 +73,17 @@ fn sin_cos_exact_values_signs_and_non_finite_lanes() {
     let (s, c) = sin_cos_lanes(&[0.0, -0.0]);
     assert_eq!((s[0].to_bits(), c[0]), (0.0f64.to_bits(), 1.0));
     assert_eq!((s[1].to_bits(), c[1]), ((-0.0f64).to_bits(), 1.0));
-    // a huge or non-finite lane goes to libm without disturbing the other lane
+    // a huge or non-finite lane goes to libm without disturbing the other lane, which
+    // keeps the kernel's bits
+    let (s5, c5) = sin_cos_lanes(&[0.5, 0.5]);
     for bad in [1e300, -3e17, f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
         let (s, c) = sin_cos_lanes(&[bad, 0.5]);
         assert_eq!(s[0].to_bits(), bad.sin().to_bits(), "{bad}");
         assert_eq!(c[0].to_bits(), bad.cos().to_bits(), "{bad}");
-        assert_eq!((s[1], c[1]), (0.5f64.sin(), 0.5f64.cos()));
+        assert_eq!(
+            (s[1].to_bits(), c[1].to_bits()),
+            (s5[0].to_bits(), c5[0].to_bits())
+        );
     }
 }
 
@@ -100,6 +105,33 @@ fn sin_cos_slice_fills_every_entry_for_any_length_and_both_scalars() {
             // the f64 result rounded once to f32: within half an f32 ulp
             assert!((s[k] as f64 - es).abs() <= 0.5 * f32::EPSILON as f64);
             assert!((c[k] as f64 - ec).abs() <= 0.5 * f32::EPSILON as f64);
+        }
+    }
+}
+
+/// Entry by entry, the slice function gives the lane kernel's bits for every length, with
+/// huge and non-finite entries (libm's lanes) mixed in: an angle's bits do not depend on
+/// the angle it shares a register with (a huge neighbour sends only itself to libm).
+#[test]
+fn sin_cos_slice_gives_the_lane_kernels_bits_for_any_length() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(19);
+    for n in 0..=13 {
+        for trial in 0..200 {
+            let x: Vec<f64> = (0..n)
+                .map(|k| match (trial + k) % 23 {
+                    0 => 1e300,
+                    1 => f64::NAN,
+                    2 => -131072.5,
+                    _ => rng.gen_range(-10.0..10.0),
+                })
+                .collect();
+            let (mut s, mut c) = (vec![f64::NAN; n], vec![f64::NAN; n]);
+            sin_cos_slice(&x, &mut s, &mut c);
+            for k in 0..n {
+                let (ls, lc) = sin_cos_lanes(&[x[k], 0.5]);
+                assert_eq!(s[k].to_bits(), ls[0].to_bits(), "n {n}, x[{k}] = {}", x[k]);
+                assert_eq!(c[k].to_bits(), lc[0].to_bits(), "n {n}, x[{k}] = {}", x[k]);
+            }
         }
     }
 }

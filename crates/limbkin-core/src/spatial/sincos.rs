@@ -18,7 +18,8 @@
 //! The quadrant comes from the low bits of `x·2/π + 1.5·2⁵²`, and the swaps and sign flips
 //! are bit masks, so every lane runs the same instructions. For `|x| ≤ 2¹⁷` (≈ 1.3·10⁵ rad)
 //! the error is below 2.3·10⁻¹⁶ absolute (tested against libm); larger or non-finite
-//! angles take libm's `sin_cos` for that lane, so every input gets libm-grade results.
+//! angles take libm's `sin_cos` for that lane, so every input gets libm-grade results, and
+//! each angle's bits do not depend on the angles it shares a register with.
 
 use crate::Real;
 
@@ -71,12 +72,19 @@ const C: [f64; 6] = [
 /// ```
 #[inline(always)]
 pub fn sin_cos_lanes(x: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
+    sin_cos_wide(x)
+}
+
+/// [`sin_cos_lanes`] for any number of lanes `L` (the same operations lane by lane, so the
+/// same bits whatever `L` and whatever registers the compiler puts the lanes in).
+#[inline(always)]
+fn sin_cos_wide<const L: usize>(x: &[f64; L]) -> ([f64; L], [f64; L]) {
     if !x.iter().all(|v| v.abs() <= REDUCE_LIMIT) {
         return sin_cos_libm(x);
     }
-    let mut sin = [0.0; LANES];
-    let mut cos = [0.0; LANES];
-    for l in 0..LANES {
+    let mut sin = [0.0; L];
+    let mut cos = [0.0; L];
+    for l in 0..L {
         let xl = x[l];
         let t = xl * core::f64::consts::FRAC_2_PI + ROUND_MAGIC;
         let k = t - ROUND_MAGIC;
@@ -106,15 +114,21 @@ pub fn sin_cos_lanes(x: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
     (sin, cos)
 }
 
-/// libm for every lane: a lane is huge or not finite (kept out of line, so the kernel's
-/// straight-line code stays vectorized).
+/// A lane is huge or not finite: libm for it, the kernel for the others (one lane at a
+/// time, the same operations, so every angle gets the same bits whatever its neighbours
+/// in the register). Kept out of line, so the kernel's straight-line code stays vectorized.
 #[cold]
 #[inline(never)]
-fn sin_cos_libm(x: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
-    let mut sin = [0.0; LANES];
-    let mut cos = [0.0; LANES];
-    for l in 0..LANES {
-        (sin[l], cos[l]) = <f64 as nalgebra::ComplexField>::sin_cos(x[l]);
+fn sin_cos_libm<const L: usize>(x: &[f64; L]) -> ([f64; L], [f64; L]) {
+    let mut sin = [0.0; L];
+    let mut cos = [0.0; L];
+    for l in 0..L {
+        (sin[l], cos[l]) = if x[l].abs() <= REDUCE_LIMIT {
+            let (s, c) = sin_cos_wide(&[x[l]]);
+            (s[0], c[0])
+        } else {
+            <f64 as nalgebra::ComplexField>::sin_cos(x[l])
+        };
     }
     (sin, cos)
 }
