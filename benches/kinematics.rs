@@ -1,9 +1,11 @@
-//! Criterion benchmarks: forward kinematics, the tip Jacobian and J̇ (UR5, Panda, a 7-joint
+//! Criterion benchmarks: forward kinematics, the tip Jacobian (also row-major) and J̇ (UR5, Panda, a 7-joint
 //! DH arm), f64 and f32.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use limbkin_benches::{models, state_in};
-use limbkin_core::algo::jacobian::{frame_jacobian, frame_jacobian_time_variation};
+use limbkin_core::algo::jacobian::{
+    frame_jacobian, frame_jacobian_row_major, frame_jacobian_time_variation,
+};
 use limbkin_core::algo::kinematics::{forward_kinematics, frame_placement};
 use limbkin_core::{Model, Real, Reference, Workspace};
 use std::hint::black_box;
@@ -37,6 +39,21 @@ fn kinematics_in<T: Real>(c: &mut Criterion, name: &str, model: &Model<T>) {
                 })
             });
         }
+        // the row-major rows straight from the DH chain (what Python's jacobian returns)
+        let mut rows = vec![T::zero(); 6 * model.dof()];
+        c.bench_function(&format!("{name}/tip_jacobian_lwa_row_major"), |b| {
+            b.iter(|| {
+                frame_jacobian_row_major(
+                    &model,
+                    &mut ws,
+                    black_box(&q),
+                    model.tip(),
+                    Reference::LocalWorldAligned,
+                    &mut rows,
+                )
+                .unwrap();
+            })
+        });
         c.bench_function(&format!("{name}/tip_jacobian_dot_lwa"), |b| {
             b.iter(|| {
                 frame_jacobian_time_variation(
