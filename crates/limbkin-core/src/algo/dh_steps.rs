@@ -8,7 +8,7 @@
 //! `[v; ω]` (velocity of the origin, angular velocity) and wrenches `[f; n]` (moment about
 //! the origin), as everywhere in limbkin.
 
-use crate::model::dh_frames::DhLink;
+use crate::model::dh_frames::{DhLink, Twist};
 use crate::model::joint::{Joint, JointKind};
 use crate::spatial::sincos::sin_cos_slice;
 use crate::Real;
@@ -59,19 +59,34 @@ pub(crate) fn dh_chain<T: Real>(
     for (k, joint) in joints.iter().enumerate() {
         let dh = &joint.dh;
         if k > 0 {
-            // · Rx(α): (r1, r2) ← (c r1 + s r2, c r2 − s r1); · Tx(a): o += a r0
+            // · Rx(α): (r1, r2) ← (c r1 + s r2, c r2 − s r1), without multiplying for the
+            // right angles (c, s exactly 0 or ±1: the same numbers up to the sign of a zero)
             let (c, s, a) = (dh.cos_alpha, dh.sin_alpha, dh.a);
             let (r1, r2) = (r[1], r[2]);
-            r[1] = core::array::from_fn(|i| c * r1[i] + s * r2[i]);
-            r[2] = core::array::from_fn(|i| c * r2[i] - s * r1[i]);
-            p = core::array::from_fn(|i| p[i] + a * r[0][i]);
+            let neg = |v: [T; 3]| v.map(|x| -x);
+            (r[1], r[2]) = match dh.twist {
+                Twist::Zero => (r1, r2),
+                Twist::Quarter => (r2, neg(r1)),
+                Twist::MinusQuarter => (neg(r2), r1),
+                Twist::Half => (neg(r1), neg(r2)),
+                Twist::General => (
+                    core::array::from_fn(|i| c * r1[i] + s * r2[i]),
+                    core::array::from_fn(|i| c * r2[i] - s * r1[i]),
+                ),
+            };
+            // · Tx(a): o += a r0 (nothing to add for a = 0, the common case)
+            if a != T::zero() {
+                p = core::array::from_fn(|i| p[i] + a * r[0][i]);
+            }
         }
         // · Rz(θ): (r0, r1) ← (c r0 + s r1, c r1 − s r0); · Tz(d): o += d r2
         let (c, s) = (cos[k], sin[k]);
         let (r0, r1) = (r[0], r[1]);
         r[0] = core::array::from_fn(|i| c * r0[i] + s * r1[i]);
         r[1] = core::array::from_fn(|i| c * r1[i] - s * r0[i]);
-        p = core::array::from_fn(|i| p[i] + d[k] * r[2][i]);
+        if d[k] != T::zero() {
+            p = core::array::from_fn(|i| p[i] + d[k] * r[2][i]);
+        }
         visit(k, &r, &p);
     }
     (r, p)
@@ -195,6 +210,42 @@ pub(crate) mod tests {
             models.push(chain(rng, 1 + k % 9));
         }
         (models, built_in)
+    }
+
+    /// The right-angle twists of the built-in arms' DH tables are recognized (so the chain's
+    /// multiplication-free branches run in the DH-against-joint-frame comparisons of
+    /// `algo::jacobian`), snapped to exact `cos α`, `sin α`; random chains' twists are general.
+    #[test]
+    fn right_angle_twists_are_recognized_and_exact() {
+        let mut rng = SplitMix64::new(2);
+        let (models, built_in) = models_with_random_chains(&mut rng, 30);
+        let mut seen = alloc::vec::Vec::new();
+        for model in &models[..built_in] {
+            for j in &model.joints()[1..] {
+                let (c, s) = (j.dh.cos_alpha, j.dh.sin_alpha);
+                let exact = match j.dh.twist {
+                    Twist::Zero => (c, s) == (1.0, 0.0),
+                    Twist::Quarter => (c, s) == (0.0, 1.0),
+                    Twist::MinusQuarter => (c, s) == (0.0, -1.0),
+                    Twist::Half => (c, s) == (-1.0, 0.0),
+                    Twist::General => c.abs() > 1e-14 && s.abs() > 1e-14,
+                };
+                assert!(exact, "{}: {:?} with ({c}, {s})", model.name(), j.dh.twist);
+                seen.push(j.dh.twist);
+            }
+        }
+        for t in [Twist::Zero, Twist::Quarter, Twist::MinusQuarter] {
+            assert!(seen.contains(&t), "no built-in arm has a {t:?} twist");
+        }
+        let general = models[built_in..]
+            .iter()
+            .flat_map(|m| m.joints()[1..].iter())
+            .filter(|j| j.dh.twist == Twist::General)
+            .count();
+        assert!(
+            general > 50,
+            "{general} general twists in the random chains"
+        );
     }
 
     /// `wrench_up` is the transpose of `motion_down`: the power `wᵀ m` of a wrench on a

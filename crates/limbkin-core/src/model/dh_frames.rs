@@ -37,6 +37,9 @@ pub(crate) struct DhLink<T: Real> {
     /// `cos α_k`, `sin α_k`: the twist about `x_{k-1}` from `z_{k-1}` to `z_k`.
     pub cos_alpha: T,
     pub sin_alpha: T,
+    /// Which of the common twists `α_k` is (0, ±π/2, π: then `cos α`, `sin α` are exactly
+    /// 0 or ±1), so that the chain of poses can turn its columns without multiplying.
+    pub twist: Twist,
     /// `a_k`: the length of the common normal `x_{k-1}`.
     pub a: T,
     /// `θ0_k`: the angle about `z_k` from `x_{k-1}` to `x_k` at `q = 0`.
@@ -61,12 +64,51 @@ impl<T: Real> PartialEq for DhLink<T> {
     }
 }
 
+/// A link's twist `α` when it is one of the right angles of most arms' DH tables.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) enum Twist {
+    /// `α = 0`: `Rx(α)` is the identity.
+    #[default]
+    Zero,
+    /// `α = π/2`: `(y, z) ← (z, −y)` for the columns `Rx(α)` mixes.
+    Quarter,
+    /// `α = −π/2`: `(y, z) ← (−z, y)`.
+    MinusQuarter,
+    /// `α = π`: `(y, z) ← (−y, −z)`.
+    Half,
+    /// Any other `α`.
+    General,
+}
+
+/// `|cos α|` or `|sin α|` below this (and the other within it of 1) is a right-angle twist,
+/// snapped to exact values: the URDF's `π/2` is `π/2` rounded, whose cosine is 6·10⁻¹⁷.
+const TWIST_SNAP: f64 = 1e-14;
+
+/// The twist class of `(cos α, sin α)`, and the exact values it snaps them to.
+fn classify_twist<T: Real>(cos: T, sin: T) -> (Twist, T, T) {
+    let near =
+        |x: T, v: f64| (x - nalgebra::convert::<f64, T>(v)).abs() <= nalgebra::convert(TWIST_SNAP);
+    let (o, z) = (T::one(), T::zero());
+    if near(sin, 0.0) && near(cos, 1.0) {
+        (Twist::Zero, o, z)
+    } else if near(cos, 0.0) && near(sin, 1.0) {
+        (Twist::Quarter, z, o)
+    } else if near(cos, 0.0) && near(sin, -1.0) {
+        (Twist::MinusQuarter, z, -o)
+    } else if near(sin, 0.0) && near(cos, -1.0) {
+        (Twist::Half, -o, z)
+    } else {
+        (Twist::General, cos, sin)
+    }
+}
+
 impl<T: Real> Default for DhLink<T> {
     fn default() -> Self {
         Self {
             valid: false,
             cos_alpha: T::one(),
             sin_alpha: T::zero(),
+            twist: Twist::Zero,
             a: T::zero(),
             theta0: T::zero(),
             cos_theta0: T::one(),
@@ -197,8 +239,8 @@ fn compute<T: Real>(joints: &mut [Joint<T>]) -> Option<()> {
         }
         if let Some((f_prev, x_prev)) = &prev {
             let z_prev = f_prev.rotation.column(2).into_owned();
-            dh.cos_alpha = z_prev.dot(&z);
-            dh.sin_alpha = z_prev.cross(&z).dot(x_prev);
+            (dh.twist, dh.cos_alpha, dh.sin_alpha) =
+                classify_twist(z_prev.dot(&z), z_prev.cross(&z).dot(x_prev));
             let step = origin - f_prev.translation;
             dh.a = step.dot(x_prev);
             dh.d0 = step.dot(&z);
