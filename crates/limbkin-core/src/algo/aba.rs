@@ -31,7 +31,7 @@
 //! M⁻¹[j, i] = M⁻¹[i, j]
 //! ```
 
-use super::dh_steps::{dh_chain, link_angles};
+use super::dh_steps::dh_chain_at;
 use super::external::{gather_external, ExternalWrench};
 use super::jacobian::{set_column, world_columns};
 use super::kinematics::forward_kinematics_unchecked;
@@ -378,14 +378,9 @@ fn minv_checked<T: Real, S: Storage>(
     let joints = model.joints();
     if dh {
         let crba = &mut ws.crba;
-        let (cos, sin, d) = (
-            crba.dh_cos.as_mut_slice(),
-            crba.dh_sin.as_mut_slice(),
-            crba.dh_d.as_mut_slice(),
-        );
-        link_angles(joints, q, cos, sin, d);
+        let scratch = (&mut crba.dh_cos, &mut crba.dh_sin, &mut crba.dh_d);
         let (poses, world) = (&mut crba.dh_pose, &mut ws.jac.world_jacobian);
-        dh_chain(joints, (cos, sin, d), |k, r, o| {
+        dh_chain_at(joints, q, scratch, |k, r, o| {
             let z = Vector3::new(r[2][0], r[2][1], r[2][2]);
             let o = Vector3::new(o[0], o[1], o[2]);
             let column = match joints[k].kind {

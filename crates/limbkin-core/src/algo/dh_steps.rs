@@ -11,6 +11,7 @@
 use crate::model::dh_frames::{DhLink, Twist};
 use crate::model::joint::{Joint, JointKind};
 use crate::spatial::sincos::sin_cos_slice;
+use crate::storage::VectorBuf;
 use crate::Real;
 
 /// `cos θ_k`, `sin θ_k` and `d_k` of every link at `q` (`θ_k = θ0_k + q_k`, `d_k = d0_k`
@@ -39,6 +40,26 @@ pub(crate) fn link_angles<T: Real>(
             };
         }
     }
+}
+
+/// [`dh_chain`] at `q` for `joints` (the first links of a model): their angles by
+/// [`link_angles`] into the DH scratch vectors `(cos, sin, d)` (a workspace's
+/// `crba.dh_*`, taken by field so that `visit` may borrow the rest), then the chain.
+#[inline(always)]
+pub(crate) fn dh_chain_at<T: Real, V: VectorBuf<T>>(
+    joints: &[Joint<T>],
+    q: &[T],
+    (cos, sin, d): (&mut V, &mut V, &mut V),
+    visit: impl FnMut(usize, &[[T; 3]; 3], &[T; 3]),
+) -> ([[T; 3]; 3], [T; 3]) {
+    let n = joints.len();
+    let (cos, sin, d) = (
+        &mut cos.as_mut_slice()[..n],
+        &mut sin.as_mut_slice()[..n],
+        &mut d.as_mut_slice()[..n],
+    );
+    link_angles(joints, &q[..n], cos, sin, d);
+    dh_chain(joints, (cos, sin, d), visit)
 }
 
 /// The poses of the DH frames in the base frame, `F_k = F_{k-1} · Rx(α_k) Tx(a_k) Rz(θ_k)

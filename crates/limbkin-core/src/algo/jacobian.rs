@@ -17,6 +17,7 @@ use crate::workspace::{JacobianData, KinematicsData, Workspace};
 use crate::Real;
 use nalgebra::Vector3;
 
+use super::dh_steps::dh_chain_at;
 use super::kinematics::forward_kinematics_unchecked;
 
 /// `|cos(pitch)|` below this makes the roll-pitch-yaw rate map singular.
@@ -216,22 +217,15 @@ pub fn frame_jacobian_row_major<'w, T: Real, S: Storage>(
         }
         return Ok(&ws.kin.o_m_f[frame.0]);
     }
-    use crate::algo::dh_steps::{dh_chain, link_angles};
-    use crate::storage::VectorBuf;
     let joints = &model.joints()[..parent];
-    let dh = &mut ws.crba;
-    let (cos, sin, d) = (
-        &mut dh.dh_cos.as_mut_slice()[..parent],
-        &mut dh.dh_sin.as_mut_slice()[..parent],
-        &mut dh.dh_d.as_mut_slice()[..parent],
-    );
-    link_angles(joints, &q[..parent], cos, sin, d);
     let (rows, rest) = out.split_at_mut(3 * n);
     let (vx, rows) = rows.split_at_mut(n);
     let (vy, vz) = rows.split_at_mut(n);
     let (wx, rest) = rest.split_at_mut(n);
     let (wy, wz) = rest.split_at_mut(n);
-    let (r, p) = dh_chain(joints, (cos, sin, d), |k, r, o| {
+    let crba = &mut ws.crba;
+    let scratch = (&mut crba.dh_cos, &mut crba.dh_sin, &mut crba.dh_d);
+    let (r, p) = dh_chain_at(joints, q, scratch, |k, r, o| {
         (vx[k], vy[k], vz[k]) = (o[0], o[1], o[2]);
         (wx[k], wy[k], wz[k]) = (r[2][0], r[2][1], r[2][2]);
     });
@@ -267,21 +261,14 @@ fn columns_and_pose<T: Real, S: Storage>(
     q: &[T],
     frame: FrameId,
 ) -> SE3<T> {
-    use crate::algo::dh_steps::{dh_chain, link_angles};
-    use crate::storage::VectorBuf;
     let f = &model.frames()[frame.0];
     let parent = f.parent;
     let o_m_f = if parent > 0 && model.has_dh_frames() {
         let joints = &model.joints()[..parent];
-        let dh = &mut ws.crba;
-        let (cos, sin, d) = (
-            &mut dh.dh_cos.as_mut_slice()[..parent],
-            &mut dh.dh_sin.as_mut_slice()[..parent],
-            &mut dh.dh_d.as_mut_slice()[..parent],
-        );
-        link_angles(joints, &q[..parent], cos, sin, d);
+        let crba = &mut ws.crba;
+        let scratch = (&mut crba.dh_cos, &mut crba.dh_sin, &mut crba.dh_d);
         let world = &mut ws.jac.world_jacobian;
-        let (r, p) = dh_chain(joints, (cos, sin, d), |k, r, o| {
+        let (r, p) = dh_chain_at(joints, q, scratch, |k, r, o| {
             let z = Vector3::new(r[2][0], r[2][1], r[2][2]);
             let s = match joints[k].kind {
                 JointKind::Revolute => Motion::new(Vector3::new(o[0], o[1], o[2]).cross(&z), z),

@@ -1,6 +1,6 @@
 //! Forward kinematics: `T_0^N = T_0^1 T_1^2 … T_{N-1}^N` (lecture notes, "Forward kinematic analysis").
 
-use super::dh_steps::{dh_chain, link_angles};
+use super::dh_steps::dh_chain_at;
 use crate::error::{check_state, Result};
 use crate::model::frame::FrameId;
 use crate::model::Model;
@@ -131,15 +131,9 @@ pub(crate) fn dh_pose_unchecked<T: Real, S: Storage>(
     q: &[T],
     upto: usize,
 ) -> SE3<T> {
-    use crate::storage::VectorBuf;
     let joints = &model.joints()[..upto];
-    let (cos, sin, d) = (
-        &mut ws.dh_cos.as_mut_slice()[..upto],
-        &mut ws.dh_sin.as_mut_slice()[..upto],
-        &mut ws.dh_d.as_mut_slice()[..upto],
-    );
-    link_angles(joints, &q[..upto], cos, sin, d);
-    let (r, p) = dh_chain(joints, (cos, sin, d), |_, _, _| {});
+    let scratch = (&mut ws.dh_cos, &mut ws.dh_sin, &mut ws.dh_d);
+    let (r, p) = dh_chain_at(joints, q, scratch, |_, _, _| {});
     SE3::new(
         nalgebra::Matrix3::from_fn(|i, c| r[c][i]),
         nalgebra::Vector3::new(p[0], p[1], p[2]),
