@@ -1,6 +1,6 @@
 """Two builds of limbkin's compiled module, A and B, timed in one process, alternating.
 
-Usage: ``python benches/ab_python.py A.so B.so [--rounds R] [--states N]`` (each path a
+Usage: ``python benches/ab_python.py A.so B.so [--rounds R] [--states N] [--batch]`` (each path a
 ``_limbkin*.so``, e.g. a copy of ``python/limbkin/_limbkin.abi3.so`` kept before a change).
 
 This VM's speed drifts by 2× within seconds, and not evenly: code that touches more memory
@@ -9,7 +9,8 @@ here both modules are loaded side by side (each ``.so`` has its own statics, so 
 allows it) and every round runs A, B, B, A on one CPU. For each method the figure is the
 median over the rounds of B's time over A's, with the middle half of the rounds' ratios.
 Single calls without ``out=``, each loop keeping its results in a list (as ``make compare``
-does), on example-robot-data's UR5 and Panda arm.
+does), on example-robot-data's UR5 and Panda arm. With ``--batch``: one call on the whole
+batch instead (the fused ``fk_jacobian``, ``fk`` and ``jacobian``), on both CPUs.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python" / "tests"))
 from robots_catalog import CATALOG  # noqa: E402
 
-ROBOTS = ("ur5", "panda")
+ROBOTS = ("ur5", "panda", "xarm7")
 
 
 def load(tag: str, path: Path) -> ModuleType:
@@ -55,22 +56,34 @@ def loops(robot: Any, n: int, seed: int) -> dict[str, Callable[[], object]]:
     }
 
 
+def batch_loops(robot: Any, n: int, seed: int) -> dict[str, Callable[[], object]]:
+    q = np.random.default_rng(seed).uniform(-1, 1, (n, robot.dof))
+    return {
+        "fk_jacobian batch": lambda: robot.fk_jacobian(q),
+        "fk batch": lambda: robot.fk(q),
+        "jacobian batch": lambda: robot.jacobian(q),
+    }
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("a", type=Path)
     ap.add_argument("b", type=Path)
     ap.add_argument("--rounds", type=int, default=15)
     ap.add_argument("--states", type=int, default=10_000)
+    ap.add_argument("--batch", action="store_true", help="batched calls, on every CPU")
     args = ap.parse_args()
     modules = {"a": load("a", args.a), "b": load("b", args.b)}
-    if hasattr(os, "sched_setaffinity"):
+    make = batch_loops if args.batch else loops
+    if hasattr(os, "sched_setaffinity") and not args.batch:
         os.sched_setaffinity(0, {max(os.sched_getaffinity(0))})
-    print(f"B / A, µs per call: median over {args.rounds} rounds of A, B, B, A on one CPU "
+    where = "on every CPU" if args.batch else "on one CPU"
+    print(f"B / A, µs per call: median over {args.rounds} rounds of A, B, B, A {where} "
           f"({args.states} states per loop); middle half of the rounds' ratios in brackets")
     catalog = {e.id: e for e in CATALOG}
     for rid in ROBOTS:
         e = catalog[rid]
-        made = {k: loops(m.Robot.from_urdf(str(e.urdf), base=e.base, tip=e.tip), args.states, 1)
+        made = {k: make(m.Robot.from_urdf(str(e.urdf), base=e.base, tip=e.tip), args.states, 1)
                 for k, m in modules.items()}
         for name in made["a"]:
             fa, fb = made["a"][name], made["b"][name]
