@@ -8,7 +8,7 @@
 //! `[v; ω]` (velocity of the origin, angular velocity) and wrenches `[f; n]` (moment about
 //! the origin), as everywhere in limbkin.
 
-use crate::model::dh_frames::{DhLink, Twist};
+use crate::model::dh_frames::{DhLink, RightAngle};
 use crate::model::joint::{Joint, JointKind};
 use crate::spatial::sincos::sin_cos_slice;
 use crate::storage::VectorBuf;
@@ -16,10 +16,15 @@ use crate::Real;
 
 /// `cos θ_k`, `sin θ_k` and `d_k` of every link at `q` (`θ_k = θ0_k + q_k`, `d_k = d0_k`
 /// for a revolute joint; `θ_k = θ0_k`, `d_k = d0_k + q_k` for a prismatic one): the sines
-/// and cosines of `q` eight joints at a time ([`sin_cos_slice`], read straight from `q`),
-/// then turned by `θ0_k` (`cos(q + θ0) = cos q cos θ0 − sin q sin θ0`, …). Adding `θ0` to
-/// the angles first would write them lane by lane for the kernel to load in pairs, a
-/// store-forwarding stall per pair.
+/// and cosines of `q` two joints at a time ([`sin_cos_slice`], read straight from `q` and
+/// written straight into `sin`, `cos`), then turned by `θ0_k`:
+/// ```text
+/// (cos θ, sin θ) = (cos q, sin q), (−sin q, cos q), (sin q, −cos q), (−cos q, −sin q)
+///                  for θ0 = 0, π/2, −π/2, π (most arms: no multiplication)
+/// (cos θ, sin θ) = (cos q cos θ0 − sin q sin θ0, sin q cos θ0 + cos q sin θ0)  otherwise
+/// ```
+/// Adding `θ0` to the angles first would write them lane by lane for the kernel to load in
+/// pairs, a store-forwarding stall per pair.
 pub(crate) fn link_angles<T: Real>(
     joints: &[Joint<T>],
     q: &[T],
@@ -27,18 +32,28 @@ pub(crate) fn link_angles<T: Real>(
     sin: &mut [T],
     d: &mut [T],
 ) {
-    const CHUNK: usize = 8;
-    for (k, (chunk, q)) in joints.chunks(CHUNK).zip(q.chunks(CHUNK)).enumerate() {
-        let (mut s, mut c) = ([T::zero(); CHUNK], [T::zero(); CHUNK]);
-        sin_cos_slice(q, &mut s, &mut c);
-        for (l, j) in chunk.iter().enumerate() {
-            let i = k * CHUNK + l;
-            let (c0, s0) = (j.dh.cos_theta0, j.dh.sin_theta0);
-            (cos[i], sin[i], d[i]) = match j.kind {
-                JointKind::Revolute => (c[l] * c0 - s[l] * s0, s[l] * c0 + c[l] * s0, j.dh.d0),
-                JointKind::Prismatic => (c0, s0, j.dh.d0 + q[l]),
-            };
-        }
+    let n = joints.len();
+    let (q, cos, sin, d) = (&q[..n], &mut cos[..n], &mut sin[..n], &mut d[..n]);
+    sin_cos_slice(q, sin, cos);
+    for (i, j) in joints.iter().enumerate() {
+        let dh = &j.dh;
+        let (c, s) = (cos[i], sin[i]);
+        (cos[i], sin[i], d[i]) = match j.kind {
+            JointKind::Revolute => {
+                let (c, s) = match dh.offset {
+                    RightAngle::Zero => (c, s),
+                    RightAngle::Quarter => (-s, c),
+                    RightAngle::MinusQuarter => (s, -c),
+                    RightAngle::Half => (-c, -s),
+                    RightAngle::General => {
+                        let (c0, s0) = (dh.cos_theta0, dh.sin_theta0);
+                        (c * c0 - s * s0, s * c0 + c * s0)
+                    }
+                };
+                (c, s, dh.d0)
+            }
+            JointKind::Prismatic => (dh.cos_theta0, dh.sin_theta0, dh.d0 + q[i]),
+        };
     }
 }
 
@@ -86,11 +101,11 @@ pub(crate) fn dh_chain<T: Real>(
             let (r1, r2) = (r[1], r[2]);
             let neg = |v: [T; 3]| v.map(|x| -x);
             (r[1], r[2]) = match dh.twist {
-                Twist::Zero => (r1, r2),
-                Twist::Quarter => (r2, neg(r1)),
-                Twist::MinusQuarter => (neg(r2), r1),
-                Twist::Half => (neg(r1), neg(r2)),
-                Twist::General => (
+                RightAngle::Zero => (r1, r2),
+                RightAngle::Quarter => (r2, neg(r1)),
+                RightAngle::MinusQuarter => (neg(r2), r1),
+                RightAngle::Half => (neg(r1), neg(r2)),
+                RightAngle::General => (
                     core::array::from_fn(|i| c * r1[i] + s * r2[i]),
                     core::array::from_fn(|i| c * r2[i] - s * r1[i]),
                 ),
@@ -215,8 +230,39 @@ pub(crate) mod tests {
         b.build().expect("a valid chain")
     }
 
-    /// The built-in arms, then `count` random chains of 1 to 9 joints; and how many are
-    /// built in.
+    /// Six parallel revolute axes whose common normals turn by `θ0 = π/2, −π/2, π, 0`
+    /// (joint origins stepping along `+x, +y, +x, −x, +y`) and a prismatic joint: every
+    /// right-angle class of `θ0`.
+    pub(crate) fn right_angle_offsets() -> Model<f64> {
+        let mut b = ChainBuilder::<f64>::new().name("right_angle_offsets");
+        let steps = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.5],
+        ];
+        for (i, t) in steps.iter().enumerate() {
+            let kind = if i == 6 {
+                JointKind::Prismatic
+            } else {
+                JointKind::Revolute
+            };
+            let placement = SE3::new(Matrix3::identity(), Vector3::new(t[0], t[1], t[2]));
+            b = b.joint(&alloc::format!("j{i}"), kind, placement, Vector3::z());
+            let inertia = Matrix3::from_diagonal(&Vector3::new(0.02, 0.03, 0.04));
+            b = b.body(
+                &alloc::format!("l{i}"),
+                Inertia::new(1.0 + i as f64, Vector3::new(0.1, -0.05, 0.02), inertia),
+            );
+        }
+        b.build().expect("a valid chain")
+    }
+
+    /// The built-in arms and [`right_angle_offsets`], then `count` random chains of 1 to 9
+    /// joints; and how many are built in (or made by hand).
     pub(crate) fn models_with_random_chains(
         rng: &mut SplitMix64,
         count: usize,
@@ -226,6 +272,7 @@ pub(crate) mod tests {
             .filter_map(|e| crate::robots::by_name::<f64, crate::Heap>(e.name, &[]))
             .map(|m| m.expect("a built-in model"))
             .collect();
+        models.push(right_angle_offsets());
         let built_in = models.len();
         for k in 0..count {
             models.push(chain(rng, 1 + k % 9));
@@ -245,27 +292,91 @@ pub(crate) mod tests {
             for j in &model.joints()[1..] {
                 let (c, s) = (j.dh.cos_alpha, j.dh.sin_alpha);
                 let exact = match j.dh.twist {
-                    Twist::Zero => (c, s) == (1.0, 0.0),
-                    Twist::Quarter => (c, s) == (0.0, 1.0),
-                    Twist::MinusQuarter => (c, s) == (0.0, -1.0),
-                    Twist::Half => (c, s) == (-1.0, 0.0),
-                    Twist::General => c.abs() > 1e-14 && s.abs() > 1e-14,
+                    RightAngle::Zero => (c, s) == (1.0, 0.0),
+                    RightAngle::Quarter => (c, s) == (0.0, 1.0),
+                    RightAngle::MinusQuarter => (c, s) == (0.0, -1.0),
+                    RightAngle::Half => (c, s) == (-1.0, 0.0),
+                    RightAngle::General => c.abs() > 1e-14 && s.abs() > 1e-14,
                 };
                 assert!(exact, "{}: {:?} with ({c}, {s})", model.name(), j.dh.twist);
                 seen.push(j.dh.twist);
             }
         }
-        for t in [Twist::Zero, Twist::Quarter, Twist::MinusQuarter] {
+        for t in [
+            RightAngle::Zero,
+            RightAngle::Quarter,
+            RightAngle::MinusQuarter,
+        ] {
             assert!(seen.contains(&t), "no built-in arm has a {t:?} twist");
         }
         let general = models[built_in..]
             .iter()
             .flat_map(|m| m.joints()[1..].iter())
-            .filter(|j| j.dh.twist == Twist::General)
+            .filter(|j| j.dh.twist == RightAngle::General)
             .count();
         assert!(
             general > 50,
             "{general} general twists in the random chains"
+        );
+    }
+
+    /// `link_angles` gives `cos`, `sin` of `θ0 + q` and `d0 (+ q)` (against libm on the
+    /// summed angle) on every model, and every right-angle class of `θ0` is recognized
+    /// (snapped to exact `cos θ0`, `sin θ0`) and so taken through its own branch.
+    #[test]
+    fn link_angles_are_those_of_theta0_plus_q() {
+        let mut rng = SplitMix64::new(4);
+        let (models, built_in) = models_with_random_chains(&mut rng, 30);
+        let mut seen = alloc::vec::Vec::new();
+        for (m, model) in models.iter().enumerate() {
+            let joints = model.joints();
+            let n = joints.len();
+            for j in joints {
+                let (c, s) = (j.dh.cos_theta0, j.dh.sin_theta0);
+                let exact = match j.dh.offset {
+                    RightAngle::Zero => (c, s) == (1.0, 0.0),
+                    RightAngle::Quarter => (c, s) == (0.0, 1.0),
+                    RightAngle::MinusQuarter => (c, s) == (0.0, -1.0),
+                    RightAngle::Half => (c, s) == (-1.0, 0.0),
+                    RightAngle::General => c.abs() > 1e-14 && s.abs() > 1e-14,
+                };
+                assert!(exact, "{}: {:?} with ({c}, {s})", model.name(), j.dh.offset);
+                if m < built_in && j.kind == JointKind::Revolute {
+                    seen.push(j.dh.offset);
+                }
+            }
+            for _ in 0..20 {
+                let q: alloc::vec::Vec<f64> = (0..n).map(|_| rng.uniform(-4.0, 4.0)).collect();
+                let (mut c, mut s, mut d) = ([0.0; 9], [0.0; 9], [0.0; 9]);
+                link_angles(joints, &q, &mut c, &mut s, &mut d);
+                for (i, j) in joints.iter().enumerate() {
+                    let (theta, dk) = match j.kind {
+                        JointKind::Revolute => (j.dh.theta0 + q[i], j.dh.d0),
+                        JointKind::Prismatic => (j.dh.theta0, j.dh.d0 + q[i]),
+                    };
+                    let what = || alloc::format!("{} joint {i} at {}", model.name(), q[i]);
+                    assert!((c[i] - theta.cos()).abs() < 1e-15, "cos: {}", what());
+                    assert!((s[i] - theta.sin()).abs() < 1e-15, "sin: {}", what());
+                    assert_eq!(d[i], dk, "d: {}", what());
+                }
+            }
+        }
+        for t in [
+            RightAngle::Zero,
+            RightAngle::Quarter,
+            RightAngle::MinusQuarter,
+            RightAngle::Half,
+        ] {
+            assert!(seen.contains(&t), "no built-in model has a {t:?} offset");
+        }
+        let general = models[built_in..]
+            .iter()
+            .flat_map(|m| m.joints().iter())
+            .filter(|j| j.dh.offset == RightAngle::General)
+            .count();
+        assert!(
+            general > 50,
+            "{general} general offsets in the random chains"
         );
     }
 

@@ -39,7 +39,7 @@ pub(crate) struct DhLink<T: Real> {
     pub sin_alpha: T,
     /// Which of the common twists `α_k` is (0, ±π/2, π: then `cos α`, `sin α` are exactly
     /// 0 or ±1), so that the chain of poses can turn its columns without multiplying.
-    pub twist: Twist,
+    pub twist: RightAngle,
     /// `a_k`: the length of the common normal `x_{k-1}`.
     pub a: T,
     /// `θ0_k`: the angle about `z_k` from `x_{k-1}` to `x_k` at `q = 0`.
@@ -47,6 +47,9 @@ pub(crate) struct DhLink<T: Real> {
     /// `cos θ0_k`, `sin θ0_k`.
     pub cos_theta0: T,
     pub sin_theta0: T,
+    /// Which right angle `θ0_k` is, if any (then `cos θ0`, `sin θ0` are exactly 0 or ±1),
+    /// so that the link angles `θ0 + q` take `sin q`, `cos q` swapped or negated.
+    pub offset: RightAngle,
     /// `d0_k`: the offset along `z_k` from `x_{k-1}` to `F_k`'s origin at `q = 0`.
     pub d0: T,
     /// The link's inertia about `F_k`'s origin, in `F_k`'s axes.
@@ -64,41 +67,47 @@ impl<T: Real> PartialEq for DhLink<T> {
     }
 }
 
-/// A link's twist `α` when it is one of the right angles of most arms' DH tables.
+/// A link's twist `α` or angle offset `θ0` when it is one of the right angles of most arms'
+/// DH tables (for the twist: how `Rx(α)` mixes the columns `(y, z)` of a pose).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub(crate) enum Twist {
-    /// `α = 0`: `Rx(α)` is the identity.
+pub(crate) enum RightAngle {
+    /// `0`: `Rx(α)` is the identity.
     #[default]
     Zero,
-    /// `α = π/2`: `(y, z) ← (z, −y)` for the columns `Rx(α)` mixes.
+    /// `π/2`: `(y, z) ← (z, −y)`.
     Quarter,
-    /// `α = −π/2`: `(y, z) ← (−z, y)`.
+    /// `−π/2`: `(y, z) ← (−z, y)`.
     MinusQuarter,
-    /// `α = π`: `(y, z) ← (−y, −z)`.
+    /// `π`: `(y, z) ← (−y, −z)`.
     Half,
-    /// Any other `α`.
+    /// Any other angle.
     General,
 }
 
-/// `|cos α|` or `|sin α|` below this (and the other within it of 1) is a right-angle twist,
-/// snapped to exact values: the URDF's `π/2` is `π/2` rounded, whose cosine is 6·10⁻¹⁷.
-const TWIST_SNAP: f64 = 1e-14;
+/// `|cos|` or `|sin|` below this (and the other within it of 1) is a right angle, snapped
+/// to exact values: the URDF's `π/2` is `π/2` rounded, whose cosine is 6·10⁻¹⁷.
+const RIGHT_ANGLE_SNAP: f64 = 1e-14;
 
-/// The twist class of `(cos α, sin α)`, and the exact values it snaps them to.
-fn classify_twist<T: Real>(cos: T, sin: T) -> (Twist, T, T) {
-    let near =
-        |x: T, v: f64| (x - nalgebra::convert::<f64, T>(v)).abs() <= nalgebra::convert(TWIST_SNAP);
+/// A DH length `a` or `d0` below this times the chain's size is zero (the feet of a
+/// normal found to rounding, 10⁻¹⁷ m on the Panda and the UR5), so that the chain skips it.
+const LENGTH_SNAP: f64 = 1e-14;
+
+/// The right-angle class of `(cos, sin)`, and the exact values it snaps them to.
+fn classify_right_angle<T: Real>(cos: T, sin: T) -> (RightAngle, T, T) {
+    let near = |x: T, v: f64| {
+        (x - nalgebra::convert::<f64, T>(v)).abs() <= nalgebra::convert(RIGHT_ANGLE_SNAP)
+    };
     let (o, z) = (T::one(), T::zero());
     if near(sin, 0.0) && near(cos, 1.0) {
-        (Twist::Zero, o, z)
+        (RightAngle::Zero, o, z)
     } else if near(cos, 0.0) && near(sin, 1.0) {
-        (Twist::Quarter, z, o)
+        (RightAngle::Quarter, z, o)
     } else if near(cos, 0.0) && near(sin, -1.0) {
-        (Twist::MinusQuarter, z, -o)
+        (RightAngle::MinusQuarter, z, -o)
     } else if near(sin, 0.0) && near(cos, -1.0) {
-        (Twist::Half, -o, z)
+        (RightAngle::Half, -o, z)
     } else {
-        (Twist::General, cos, sin)
+        (RightAngle::General, cos, sin)
     }
 }
 
@@ -108,11 +117,12 @@ impl<T: Real> Default for DhLink<T> {
             valid: false,
             cos_alpha: T::one(),
             sin_alpha: T::zero(),
-            twist: Twist::Zero,
+            twist: RightAngle::Zero,
             a: T::zero(),
             theta0: T::zero(),
             cos_theta0: T::one(),
             sin_theta0: T::zero(),
+            offset: RightAngle::Zero,
             d0: T::zero(),
             body: OriginInertia::zero(),
             base_frame: SE3::identity(),
@@ -240,14 +250,23 @@ fn compute<T: Real>(joints: &mut [Joint<T>]) -> Option<()> {
         if let Some((f_prev, x_prev)) = &prev {
             let z_prev = f_prev.rotation.column(2).into_owned();
             (dh.twist, dh.cos_alpha, dh.sin_alpha) =
-                classify_twist(z_prev.dot(&z), z_prev.cross(&z).dot(x_prev));
+                classify_right_angle(z_prev.dot(&z), z_prev.cross(&z).dot(x_prev));
             let step = origin - f_prev.translation;
-            dh.a = step.dot(x_prev);
-            dh.d0 = step.dot(&z);
+            let snap = |x: T| {
+                if x.abs() <= c(LENGTH_SNAP) * scale {
+                    T::zero()
+                } else {
+                    x
+                }
+            };
+            dh.a = snap(step.dot(x_prev));
+            dh.d0 = snap(step.dot(&z));
             dh.theta0 = (x_prev.cross(&x).dot(&z)).atan2(x_prev.dot(&x));
-            (dh.sin_theta0, dh.cos_theta0) = dh.theta0.sin_cos();
-            // the DH transform must rebuild F_k from F_{k-1}
-            let rebuilt = f_prev.compose(&dh_transform(&dh, dh.theta0, dh.d0));
+            let (sin0, cos0) = dh.theta0.sin_cos();
+            (dh.offset, dh.cos_theta0, dh.sin_theta0) = classify_right_angle(cos0, sin0);
+            // the DH transform, with the snapped values the recursions use, must rebuild F_k
+            // from F_{k-1}
+            let rebuilt = f_prev.compose(&dh_transform(&dh, (dh.cos_theta0, dh.sin_theta0), dh.d0));
             let err = (rebuilt.rotation - f_k.rotation).amax()
                 + (rebuilt.translation - f_k.translation).amax() / scale;
             let far = dh.a.abs().max(dh.d0.abs()) > c(2.0) * reach + c(1e-9) * scale;
@@ -273,10 +292,10 @@ fn compute<T: Real>(joints: &mut [Joint<T>]) -> Option<()> {
     Some(())
 }
 
-/// `Rx(α) · Tx(a) · Rz(θ) · Tz(d)` as a pose (for the build-time check).
-fn dh_transform<T: Real>(dh: &DhLink<T>, theta: T, d: T) -> SE3<T> {
+/// `Rx(α) · Tx(a) · Rz(θ) · Tz(d)` as a pose, from `(cos θ, sin θ)` (for the build-time
+/// check).
+fn dh_transform<T: Real>(dh: &DhLink<T>, (ct, st): (T, T), d: T) -> SE3<T> {
     let (ca, sa) = (dh.cos_alpha, dh.sin_alpha);
-    let (st, ct) = theta.sin_cos();
     let (z, o) = (T::zero(), T::one());
     let rx = Matrix3::new(o, z, z, z, ca, -sa, z, sa, ca);
     let rz = Matrix3::new(ct, -st, z, st, ct, z, z, z, o);
