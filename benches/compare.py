@@ -22,6 +22,10 @@ seconds); the ratio printed is the median of the rounds' ratios.
   ``make bench-cpp``, same URDF, kept loaded in ``--serve`` mode and timed on as many
   states right after the batches of each round, unless ``--no-rust``). Targets: FK + Jacobian
   ≥ 10 M states/s; batched rnea, aba, mass_matrix ≤ 0.6 × single-thread Rust per state.
+- **the machine's limit** for the fused ``fk_jacobian`` batch: the same kernel in Rust,
+  writing the same rows, on one thread and on every CPU (``timings``' ``fk_jacobian`` and
+  ``fk_jacobian_all``), right after the fused batch of each round; printed as states per
+  second and as the Python batch's time over the all-CPU Rust time.
 
 Prints the tables and writes ``benches/results/latest.json`` (machine, versions, every
 figure); BENCHMARKS.md keeps dated runs. Before timing, every algorithm's result is
@@ -361,7 +365,15 @@ def main() -> None:
                 if "rust" in t:
                     b = min(t["batch"], t["batch_out"])
                     samples.setdefault((c.name, "vs_rust"), []).append(b / t["rust"])
-            samples.setdefault(("fk_jacobian", "batch"), []).append(batch_call_time(fused, batch))
+            fused_batch = batch_call_time(fused, batch)
+            samples.setdefault(("fk_jacobian", "batch"), []).append(fused_batch)
+            if server is not None:
+                # the same kernel in Rust on one thread and on every CPU, right after: the
+                # machine's limit for this batch as the round sees the machine
+                for kind, name in (("rust_all", "fk_jacobian_all"), ("rust", "fk_jacobian")):
+                    samples.setdefault(("fk_jacobian", kind), []).append(server.time(name, batch))
+                samples.setdefault(("fk_jacobian", "vs_rust_all"), []).append(
+                    fused_batch / samples[("fk_jacobian", "rust_all")][-1])
         if server is not None:
             server.close()
         med = {k: statistics.median(v) for k, v in samples.items()}
@@ -394,8 +406,19 @@ def main() -> None:
         fused = med[("fk_jacobian", "batch")]
         print(f"FK + Jacobian, batched: two calls {fkj:.4f} µs per state = {1 / fkj:.2f} M states/s; "
               f"fused fk_jacobian {fused:.4f} µs = {1 / fused:.2f} M states/s (target ≥ 10)")
+        limit: Dict[str, Optional[float]] = {k: med.get(("fk_jacobian", k))
+                                             for k in ("rust", "rust_all", "vs_rust_all")}
+        if limit["rust_all"] and limit["rust"] and limit["vs_rust_all"]:
+            print(f"  the same kernel in Rust, same rounds: one thread {1 / limit['rust']:.2f} M states/s, "
+                  f"all {os.cpu_count()} CPUs {1 / limit['rust_all']:.2f} M states/s (the machine's limit); "
+                  f"the Python batch takes {limit['vs_rust_all']:.2f} × its time")
         report["robots"][rid] = {**info, "algorithms": rows, "fk_plus_jacobian_batch_M_states_per_s": 1 / fkj,
                                  "fk_jacobian_fused_batch_M_states_per_s": 1 / fused,
+                                 "fk_jacobian_rust_one_thread_M_states_per_s":
+                                     1 / limit["rust"] if limit["rust"] else None,
+                                 "fk_jacobian_rust_all_cpus_M_states_per_s":
+                                     1 / limit["rust_all"] if limit["rust_all"] else None,
+                                 "fk_jacobian_fused_batch_vs_rust_all_cpus": limit["vs_rust_all"],
                                  "rust_single_thread_us": {c.rust: med[(c.name, "rust")] for c in cases
                                                            if (c.name, "rust") in med}}
     args.json.parent.mkdir(parents=True, exist_ok=True)
