@@ -217,16 +217,43 @@ fn builder_rejects_meaningless_models() {
     assert!(m.set_tool(skewed).is_err());
 }
 
+/// A tool (turned and offset) moves the tip's pose by exactly that transform, in forward
+/// kinematics and in the pose the row-major Jacobian returns (both from the DH chain, whose
+/// frame placements `set_tool` must update), on the heap and in fixed storage, and in `f32`.
 #[test]
 fn tool_transform_moves_the_tip() {
+    use limbkin_core::algo::{jacobian::frame_jacobian_row_major, kinematics::frame_placement};
+    use limbkin_core::spatial::rotation::rpy_to_matrix;
+    use limbkin_core::{Fixed, Reference, Workspace};
     let mut m = panda();
-    let mut ws = limbkin_core::Workspace::new(&m);
     let q = [0.1, -0.3, 0.2, -1.5, 0.3, 1.2, -0.4];
-    let before = limbkin_core::algo::kinematics::frame_placement(&m, &mut ws, &q, m.tip()).unwrap();
-    let tool = SE3::from_translation(Vector3::new(0.0, 0.0, 0.1));
+    let mut ws = Workspace::new(&m);
+    let before = frame_placement(&m, &mut ws, &q, m.tip()).unwrap();
+    let tool = SE3::new(
+        rpy_to_matrix(0.3, -0.2, 1.1),
+        Vector3::new(0.02, -0.01, 0.1),
+    );
     m.set_tool(tool).unwrap();
-    let after = limbkin_core::algo::kinematics::frame_placement(&m, &mut ws, &q, m.tip()).unwrap();
-    assert!((after.translation - before.compose(&tool).translation).amax() < 1e-15);
+    let expected = before.compose(&tool);
+    let close = |p: &SE3<f64>, tol: f64| {
+        (p.rotation - expected.rotation).amax() < tol
+            && (p.translation - expected.translation).amax() < tol
+    };
+    let after = frame_placement(&m, &mut ws, &q, m.tip()).unwrap();
+    assert!(close(&after, 1e-15), "{after:?} vs {expected:?}");
+    let mut jac = [0.0; 42];
+    let lwa = Reference::LocalWorldAligned;
+    let pose = *frame_jacobian_row_major(&m, &mut ws, &q, m.tip(), lwa, &mut jac).unwrap();
+    assert!(close(&pose, 1e-15), "{pose:?} vs {expected:?}");
+    let fixed = m.to_storage::<Fixed<8, 16>>().unwrap();
+    let mut ws_fixed = Workspace::new(&fixed);
+    let in_fixed = frame_placement(&fixed, &mut ws_fixed, &q, fixed.tip()).unwrap();
+    assert!(close(&in_fixed, 1e-15), "{in_fixed:?} vs {expected:?}");
+    let single = m.cast::<f32>();
+    let mut ws_f32 = Workspace::new(&single);
+    let q32 = q.map(|x| x as f32);
+    let in_f32 = frame_placement(&single, &mut ws_f32, &q32, single.tip()).unwrap();
+    assert!(close(&in_f32.cast(), 2e-6), "{in_f32:?} vs {expected:?}");
 }
 
 #[test]

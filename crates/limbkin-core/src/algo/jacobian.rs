@@ -146,20 +146,15 @@ pub(crate) fn frame_jacobian_checked<T: Real, S: Storage>(
     zero_columns(&mut jac.jacobian, parent);
 }
 
-/// The pose of frame `f` from the DH chain's last link (`R` by columns `r`, origin `p`),
-/// the frame's parent joint being `joint`: `F_k · (joint in F_k) · (f in joint)`.
+/// The pose of a frame from the DH chain's last link (`R` by columns `r`, origin `p`) and
+/// the frame's placement in that link's DH frame ([`Model::frame_in_dh`]): `F_k · (f in F_k)`.
 #[inline(always)]
-fn pose_from_chain<T: Real>(
-    r: &[[T; 3]; 3],
-    p: &[T; 3],
-    joint: &crate::model::joint::Joint<T>,
-    f: &crate::model::frame::Frame<T>,
-) -> SE3<T> {
+fn pose_from_chain<T: Real>(r: &[[T; 3]; 3], p: &[T; 3], frame_in_dh: &SE3<T>) -> SE3<T> {
     let last = SE3::new(
         nalgebra::Matrix3::from_fn(|i, c| r[c][i]),
         Vector3::new(p[0], p[1], p[2]),
     );
-    last.compose(&joint.dh.joint_in_dh.compose(&f.placement))
+    last.compose(frame_in_dh)
 }
 
 /// [`frame_jacobian`] written into `out` row-major (C order: entry `(r, c)` at
@@ -229,7 +224,7 @@ pub fn frame_jacobian_row_major<'w, T: Real, S: Storage>(
         (vx[k], vy[k], vz[k]) = (o[0], o[1], o[2]);
         (wx[k], wy[k], wz[k]) = (r[2][0], r[2][1], r[2][2]);
     });
-    let pose = pose_from_chain(&r, &p, &joints[parent - 1], f);
+    let pose = pose_from_chain(&r, &p, model.frame_in_dh(frame));
     let o_n = pose.translation;
     for (k, joint) in joints.iter().enumerate() {
         let z = Vector3::new(wx[k], wy[k], wz[k]);
@@ -276,7 +271,7 @@ fn columns_and_pose<T: Real, S: Storage>(
             };
             set_column(world, k, &s);
         });
-        pose_from_chain(&r, &p, &joints[parent - 1], f)
+        pose_from_chain(&r, &p, model.frame_in_dh(frame))
     } else {
         forward_kinematics_unchecked(model, &mut ws.kin, q);
         world_columns(model, &ws.kin, &mut ws.jac, parent);

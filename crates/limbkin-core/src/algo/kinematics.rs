@@ -101,13 +101,9 @@ pub fn frame_placement<T: Real, S: Storage>(
     check_state(model, ws, q)?;
     if f.parent > 0 && model.has_dh_frames() {
         // the chain in the links' DH frames (two column mixes and two shifts per joint),
-        // then the frame from the last DH frame: F_n · (J_n in F_n) · placement
-        let pose = dh_pose_unchecked(model, &mut ws.crba, q, f.parent).compose(
-            &model.joints()[f.parent - 1]
-                .dh
-                .joint_in_dh
-                .compose(&f.placement),
-        );
+        // then the frame from the last DH frame: F_n · ((J_n in F_n) · placement)
+        let pose =
+            dh_pose_unchecked(model, &mut ws.crba, q, f.parent).compose(model.frame_in_dh(frame));
         ws.kin.o_m_f[frame.0] = pose;
         return Ok(pose);
     }

@@ -346,8 +346,7 @@ impl<T: Real, S: Storage> ChainBuilder<T, S> {
             validate::strict(&diagnostics)?;
         }
         validate::gravity(&self.gravity)?;
-        crate::model::dh_frames::assign(&mut self.joints);
-        Ok(Model {
+        let mut model = Model {
             name: self.name,
             base_name: self.base_name,
             joints: self.joints,
@@ -357,6 +356,9 @@ impl<T: Real, S: Storage> ChainBuilder<T, S> {
             tool: self.tool,
             gravity: self.gravity,
             diagnostics,
-        })
+            frames_in_dh: Default::default(),
+        };
+        model.assign_dh_frames();
+        Ok(model)
     }
 }

@@ -22,8 +22,10 @@
 //! the feet of their common normal far away, where the lever arms would cost precision).
 //! Otherwise no joint gets DH data and the CRBA runs in base axes as before.
 
+use crate::model::frame::Frame;
 use crate::model::joint::{Joint, JointKind};
 use crate::spatial::{inertia::OriginInertia, se3::SE3};
+use crate::storage::{List, Storage};
 use crate::Real;
 use nalgebra::{Matrix3, Vector3};
 
@@ -128,6 +130,42 @@ impl<T: Real> Default for DhLink<T> {
             base_frame: SE3::identity(),
             joint_in_dh: SE3::identity(),
         }
+    }
+}
+
+/// Every frame's placement in its parent joint's DH frame, `(J_i in F_i) · placement` (the
+/// frame's own placement for a frame on the base), so that a frame's pose from the DH chain
+/// is `F_i` composed with one constant. Derived data, as [`DhLink`]: made with the DH
+/// frames, skipped by serde, and two models compare equal whatever it holds.
+#[derive(Clone, Debug)]
+pub(crate) struct FramesInDh<T: Real, S: Storage>(pub S::Frames<SE3<T>>);
+
+impl<T: Real, S: Storage> PartialEq for FramesInDh<T, S> {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl<T: Real, S: Storage> Default for FramesInDh<T, S> {
+    fn default() -> Self {
+        Self(List::empty())
+    }
+}
+
+impl<T: Real, S: Storage> FramesInDh<T, S> {
+    /// The placements of `frames` on `joints` (whose DH data is set, or not: the entries
+    /// are read only when it is).
+    pub(crate) fn of(joints: &[Joint<T>], frames: &[Frame<T>]) -> Self {
+        let mut list = S::Frames::<SE3<T>>::empty();
+        for f in frames {
+            let p = match f.parent {
+                0 => f.placement,
+                i => joints[i - 1].dh.joint_in_dh.compose(&f.placement),
+            };
+            // as many entries as frames, in a list of the same capacity: cannot overflow
+            let _ = list.try_push(p);
+        }
+        Self(list)
     }
 }
 

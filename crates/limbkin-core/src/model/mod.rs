@@ -80,6 +80,9 @@ pub struct Model<T: Real, S: Storage = DefaultStorage> {
     pub(crate) tool: SE3<T>,
     pub(crate) gravity: Vector3<T>,
     pub(crate) diagnostics: S::Frames<Diagnostic>,
+    /// Each frame's placement in its parent's DH frame (derived; see `dh_frames`).
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub(crate) frames_in_dh: dh_frames::FramesInDh<T, S>,
 }
 
 impl<T: Real, S: Storage> Model<T, S> {
@@ -171,7 +174,21 @@ impl<T: Real, S: Storage> Model<T, S> {
         let placement = tip.placement.compose(&tool);
         self.frames[self.tool_frame.0].placement = placement;
         self.tool = tool;
+        self.frames_in_dh = dh_frames::FramesInDh::of(&self.joints, &self.frames);
         Ok(())
+    }
+
+    /// Finds the links' DH frames (`dh_frames::assign`) and the frames' placements in them.
+    pub(crate) fn assign_dh_frames(&mut self) {
+        dh_frames::assign(&mut self.joints);
+        self.frames_in_dh = dh_frames::FramesInDh::of(&self.joints, &self.frames);
+    }
+
+    /// Frame `frame`'s placement in its parent joint's DH frame, `(J_i in F_i) · iMf`
+    /// (valid when the model has DH frames).
+    #[inline]
+    pub(crate) fn frame_in_dh(&self, frame: FrameId) -> &SE3<T> {
+        &self.frames_in_dh.0[frame.0]
     }
 
     /// Whether the links have modified-DH frames (`dh_frames`): the recursions in DH frames
@@ -247,7 +264,7 @@ impl<T: Real, S: Storage> Model<T, S> {
             validate::stored_inertia(&j.name, &j.inertia)?;
             j.classify_axis();
         }
-        dh_frames::assign(&mut self.joints);
+        self.assign_dh_frames();
         if self.gravity.iter().any(|g| !g.is_finite()) {
             return crate::error::invalid(Subject::Chain, Problem::NonFiniteGravity);
         }
@@ -287,6 +304,8 @@ impl<T: Real, S: Storage> Model<T, S> {
         for d in self.diagnostics.iter() {
             let _ = diagnostics.try_push(d.clone()); // the first ones that fit
         }
+        // the joints keep their DH data; the frames' placements in it, made again
+        let frames_in_dh = dh_frames::FramesInDh::of(&joints, &frames);
         Ok(Model {
             name: self.name.clone(),
             base_name: self.base_name.clone(),
@@ -297,6 +316,7 @@ impl<T: Real, S: Storage> Model<T, S> {
             tool: self.tool,
             gravity: self.gravity,
             diagnostics,
+            frames_in_dh,
         })
     }
 
@@ -340,8 +360,7 @@ impl<T: Real, S: Storage> Model<T, S> {
                 kind: f.kind,
             });
         }
-        dh_frames::assign(&mut joints);
-        Model {
+        let mut model = Model {
             name: self.name.clone(),
             base_name: self.base_name.clone(),
             joints,
@@ -351,6 +370,9 @@ impl<T: Real, S: Storage> Model<T, S> {
             tool: self.tool.cast(),
             gravity: self.gravity.map(c),
             diagnostics: self.diagnostics.clone(),
-        }
+            frames_in_dh: Default::default(),
+        };
+        model.assign_dh_frames();
+        model
     }
 }
