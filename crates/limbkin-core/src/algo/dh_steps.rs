@@ -280,6 +280,18 @@ pub(crate) mod tests {
         (models, built_in)
     }
 
+    /// Whether `(cos, sin)` holds the exact values of right-angle class `class` (for a
+    /// general angle: neither is within 10⁻¹⁴ of 0).
+    fn snapped_exactly(class: RightAngle, (c, s): (f64, f64)) -> bool {
+        match class {
+            RightAngle::Zero => (c, s) == (1.0, 0.0),
+            RightAngle::Quarter => (c, s) == (0.0, 1.0),
+            RightAngle::MinusQuarter => (c, s) == (0.0, -1.0),
+            RightAngle::Half => (c, s) == (-1.0, 0.0),
+            RightAngle::General => c.abs() > 1e-14 && s.abs() > 1e-14,
+        }
+    }
+
     /// The right-angle twists of the built-in arms' DH tables are recognized (so the chain's
     /// multiplication-free branches run in the DH-against-joint-frame comparisons of
     /// `algo::jacobian`), snapped to exact `cos α`, `sin α`; random chains' twists are general.
@@ -291,14 +303,12 @@ pub(crate) mod tests {
         for model in &models[..built_in] {
             for j in &model.joints()[1..] {
                 let (c, s) = (j.dh.cos_alpha, j.dh.sin_alpha);
-                let exact = match j.dh.twist {
-                    RightAngle::Zero => (c, s) == (1.0, 0.0),
-                    RightAngle::Quarter => (c, s) == (0.0, 1.0),
-                    RightAngle::MinusQuarter => (c, s) == (0.0, -1.0),
-                    RightAngle::Half => (c, s) == (-1.0, 0.0),
-                    RightAngle::General => c.abs() > 1e-14 && s.abs() > 1e-14,
-                };
-                assert!(exact, "{}: {:?} with ({c}, {s})", model.name(), j.dh.twist);
+                assert!(
+                    snapped_exactly(j.dh.twist, (c, s)),
+                    "{}: {:?} with ({c}, {s})",
+                    model.name(),
+                    j.dh.twist
+                );
                 seen.push(j.dh.twist);
             }
         }
@@ -333,14 +343,12 @@ pub(crate) mod tests {
             let n = joints.len();
             for j in joints {
                 let (c, s) = (j.dh.cos_theta0, j.dh.sin_theta0);
-                let exact = match j.dh.offset {
-                    RightAngle::Zero => (c, s) == (1.0, 0.0),
-                    RightAngle::Quarter => (c, s) == (0.0, 1.0),
-                    RightAngle::MinusQuarter => (c, s) == (0.0, -1.0),
-                    RightAngle::Half => (c, s) == (-1.0, 0.0),
-                    RightAngle::General => c.abs() > 1e-14 && s.abs() > 1e-14,
-                };
-                assert!(exact, "{}: {:?} with ({c}, {s})", model.name(), j.dh.offset);
+                assert!(
+                    snapped_exactly(j.dh.offset, (c, s)),
+                    "{}: {:?} with ({c}, {s})",
+                    model.name(),
+                    j.dh.offset
+                );
                 if m < built_in && j.kind == JointKind::Revolute {
                     seen.push(j.dh.offset);
                 }
