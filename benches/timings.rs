@@ -109,7 +109,8 @@ fn fk_jacobian_threads(
     let n_states = qs.len() / n;
     out.resize(count * stride, 0.0);
     let per = count.div_ceil(threads);
-    let barrier = Barrier::new(threads);
+    // one thread per chunk: fewer than `threads` when `count` is small
+    let barrier = Barrier::new(count.div_ceil(per));
     let spans: Vec<(Instant, Instant)> = std::thread::scope(|scope| {
         let handles: Vec<_> = out
             .chunks_mut(per * stride)
