@@ -22,12 +22,14 @@
 //! (`std::thread::available_parallelism` threads, each with its own workspace and its own
 //! share of the states and of the output; the time is from the moment all threads are
 //! released together to the last one's end, per state): the machine's limit for that batch.
+//! And `minv_cholesky`: `M⁻¹` by CRBA and `L D Lᵀ`, which the Python module's `minv` runs
+//! by default up to 8 joints (bench-cpp's `minv` is the ABA-based one, as Pinocchio's).
 
 use std::hint::black_box;
 use std::sync::Barrier;
 use std::time::Instant;
 
-use limbkin_core::algo::{aba, coriolis, crba, jacobian, kinematics, rnea};
+use limbkin_core::algo::{aba, cholesky, coriolis, crba, jacobian, kinematics, rnea};
 use limbkin_core::parse::urdf::UrdfOptions;
 use limbkin_core::{Model, Reference, Workspace};
 
@@ -268,6 +270,10 @@ fn main() {
             }),
             "minv" => time_burst(ns, k0, count, |k| {
                 black_box(aba::minv(model, ws, q(k)).ok());
+            }),
+            // what Python's minv(method="auto") runs up to 8 joints (not in bench-cpp's table)
+            "minv_cholesky" => time_burst(ns, k0, count, |k| {
+                black_box(cholesky::minv_cholesky(model, ws, q(k)).ok());
             }),
             "coriolis" => time_burst(ns, k0, count, |k| {
                 black_box(coriolis::coriolis_matrix(model, ws, q(k), v(k)).ok());

@@ -1,85 +1,238 @@
-//! `M⁻¹` through an in-place Cholesky factorization of `M` (the cross-check of the
-//! ABA-based [`minv`](super::aba::minv)); no allocation.
+//! Symmetric positive definite inverses and solves in place, without allocation: `M⁻¹`
+//! from the mass matrix ([`minv_cholesky`]), and the linear solves of the control algorithms.
 
-use super::crba::crba_unchecked;
-use crate::error::{check_state, Error, Result};
+use super::crba::crba;
+use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::storage::{MatrixBuf, Storage};
 use crate::workspace::Workspace;
 use crate::Real;
-use nalgebra::DMatrixViewMut;
 
-/// `A = L Lᵀ` in place (lower triangle); errors if `A` is not positive definite.
-fn cholesky_in_place<T: Real>(a: &mut DMatrixViewMut<'_, T>) -> Result<()> {
-    let n = a.nrows();
+/// `A⁻¹` in place of a symmetric positive definite `n × n` `A`, column-major with column
+/// stride `stride` (`A`'s lower triangle is read; the result is full and exactly
+/// symmetric). No square root and no allocation: `A = L D Lᵀ` (Golub & Van Loan 2013,
+/// Alg. 4.1.2; `L` unit lower triangular), `X = L⁻¹` in place (LAPACK's `dtrti2`, columns
+/// right to left: `X_(j+1.., j) = −X_(j+1.., j+1..) L_(j+1.., j)`), then
+/// `A⁻¹ = Xᵀ D⁻¹ X`, `(A⁻¹)_ij = Σ_{k ≥ max(i, j)} x_ki x_kj / d_k`: about `n³/2`
+/// multiply-adds (about 170 for n = 7) and `n` divisions. Errors if a pivot `d_j` is not
+/// positive (`A` not positive definite) or not finite, leaving `a` partly overwritten.
+pub(crate) fn spd_inverse_in_place<T: Real>(a: &mut [T], stride: usize, n: usize) -> Result<()> {
+    assert!(
+        n <= stride && a.len() >= n * stride,
+        "spd_inverse_in_place: {n} × {n}"
+    );
+    // A = L D Lᵀ, right-looking: column j gives the pivot d_j and l_ij = a_ij / d_j (i > j);
+    // each column k > j loses l_kj · (a_kj … a_nj). The diagonal keeps 1 / d_j.
     for j in 0..n {
-        let mut d = a[(j, j)];
-        for k in 0..j {
-            d -= a[(j, k)] * a[(j, k)];
-        }
-        if d <= T::zero() {
+        let (done, rest) = a.split_at_mut((j + 1) * stride);
+        let col = &mut done[j * stride..j * stride + n];
+        let d = col[j];
+        if !d.is_finite() || d <= T::zero() {
             return Err(Error::Singular(
                 "the mass matrix is not positive definite (a body without inertia?)",
             ));
         }
-        let l = d.sqrt();
-        a[(j, j)] = l;
-        for i in j + 1..n {
-            let mut s = a[(i, j)];
-            for k in 0..j {
-                s -= a[(i, k)] * a[(j, k)];
+        let inv = T::one() / d;
+        for (right, k) in rest.chunks_mut(stride).zip(j + 1..n) {
+            let lkj = col[k] * inv;
+            for (x, &y) in right[k..n].iter_mut().zip(&col[k..n]) {
+                *x -= lkj * y;
             }
-            a[(i, j)] = s / l;
+        }
+        col[j] = inv;
+        for x in &mut col[j + 1..n] {
+            *x *= inv;
+        }
+    }
+    // X = L⁻¹: column j from the columns to its right, already inverted; the k are taken
+    // from the bottom up, so that each l_kj is read before row k of column j is written
+    for j in (0..n).rev() {
+        let (left, right) = a.split_at_mut((j + 1) * stride);
+        let col = &mut left[j * stride..j * stride + n];
+        for (k, xk) in (j + 1..n).zip(right.chunks(stride)).rev() {
+            let lkj = col[k];
+            for (x, &y) in col[k + 1..n].iter_mut().zip(&xk[k + 1..n]) {
+                *x += lkj * y;
+            }
+        }
+        for x in &mut col[j + 1..n] {
+            *x = -*x;
+        }
+    }
+    // A⁻¹ = Xᵀ D⁻¹ X into the upper triangle, column by column with its diagonal last:
+    // (j, j) holds 1 / d_j until then, and no later column reads it (they need k > j)
+    for j in 0..n {
+        for i in 0..=j {
+            let (xi, xj) = (
+                &a[i * stride..i * stride + n],
+                &a[j * stride..j * stride + n],
+            );
+            // the k = j term (x_jj = 1)
+            let mut s = if i == j { xj[j] } else { xi[j] * xj[j] };
+            for k in j + 1..n {
+                s += xi[k] * xj[k] * a[k * stride + k];
+            }
+            a[j * stride + i] = s;
+        }
+    }
+    for j in 0..n {
+        for i in j + 1..n {
+            a[j * stride + i] = a[i * stride + j];
         }
     }
     Ok(())
 }
 
-/// `L⁻¹` in place (lower triangle), columns in increasing order.
-fn invert_lower_in_place<T: Real>(l: &mut DMatrixViewMut<'_, T>) {
-    let n = l.nrows();
-    for j in 0..n {
-        l[(j, j)] = T::one() / l[(j, j)];
-        for i in j + 1..n {
-            let mut s = T::zero();
-            for k in j..i {
-                s += l[(i, k)] * l[(k, j)];
-            }
-            l[(i, j)] = -s / l[(i, i)];
-        }
+/// [`spd_inverse_in_place`] for `n ≤` [`SMALL_SPD`] (the arms), with `n` a constant
+/// ([`spd_inverse_fixed`]), so that the loops are unrolled and no index is checked: the
+/// slice version spends most of its instructions on loop bounds at these sizes (callgrind,
+/// the Panda's `minv_cholesky` after CRBA: about 6,500 instructions there, 2,200 here).
+/// Reads `A`'s lower triangle from `a` (column-major, column stride `stride`; left
+/// unchanged) and writes the full, exactly symmetric `A⁻¹` to `out` (column stride
+/// `out_stride`). Errors as [`spd_inverse_in_place`] does.
+pub(crate) fn spd_inverse_small<T: Real>(
+    a: &[T],
+    stride: usize,
+    out: &mut [T],
+    out_stride: usize,
+    n: usize,
+) -> Result<()> {
+    let fits = |len: usize, stride: usize| n == 0 || (stride >= n && len >= (n - 1) * stride + n);
+    assert!(
+        fits(a.len(), stride) && fits(out.len(), out_stride),
+        "spd_inverse_small: buffers too small for {n} × {n}"
+    );
+    match n {
+        0 => Ok(()),
+        1 => spd_inverse_fixed::<T, 1>(a, stride, out, out_stride),
+        2 => spd_inverse_fixed::<T, 2>(a, stride, out, out_stride),
+        3 => spd_inverse_fixed::<T, 3>(a, stride, out, out_stride),
+        4 => spd_inverse_fixed::<T, 4>(a, stride, out, out_stride),
+        5 => spd_inverse_fixed::<T, 5>(a, stride, out, out_stride),
+        6 => spd_inverse_fixed::<T, 6>(a, stride, out, out_stride),
+        7 => spd_inverse_fixed::<T, 7>(a, stride, out, out_stride),
+        8 => spd_inverse_fixed::<T, 8>(a, stride, out, out_stride),
+        _ => panic!("spd_inverse_small: n = {n} > {SMALL_SPD}"),
     }
 }
 
-/// `M(q)⁻¹ = L⁻ᵀ L⁻¹` from CRBA and Cholesky. Writes `ws.minv.minv` (and
-/// `ws.crba.mass_matrix`).
+/// [`spd_inverse_small`] for `n = N`, in `N × N` arrays on the stack: `A = L D Lᵀ`, then
+/// `A⁻¹` straight from `L` and `D` without forming `L⁻¹` (about `n³/3` multiply-adds).
+/// Every inner loop runs over whole columns (length `N`, unrolled and paired into SIMD
+/// lanes), with zeros or ignored rows where the triangular loops would stop: LLVM does not
+/// unroll the triangular nests, and their bounds and remainders cost more than the
+/// arithmetic at these sizes.
+fn spd_inverse_fixed<T: Real, const N: usize>(
+    a: &[T],
+    stride: usize,
+    out: &mut [T],
+    out_stride: usize,
+) -> Result<()> {
+    let mut l = [[T::zero(); N]; N]; // l[column][row]
+    for (c, lc) in l.iter_mut().enumerate() {
+        let column = &a[c * stride..c * stride + N];
+        #[allow(clippy::manual_memcpy)] // a memcpy call for 6 or 7 entries
+        for r in c..N {
+            lc[r] = column[r];
+        }
+    }
+    // A = L D Lᵀ, left-looking: column j of A less Σ_{k < j} l_jk d_k l_k gives d_j on the
+    // diagonal and d_j l_ij below it (the rows above collect values that are cleared)
+    let (mut d, mut dinv) = ([T::zero(); N], [T::zero(); N]);
+    for j in 0..N {
+        let mut c = l[j];
+        for k in 0..j {
+            let w = l[k][j] * d[k];
+            for (x, &y) in c.iter_mut().zip(&l[k]) {
+                *x -= w * y;
+            }
+        }
+        let dj = c[j];
+        if !dj.is_finite() || dj <= T::zero() {
+            return Err(Error::Singular(
+                "the mass matrix is not positive definite (a body without inertia?)",
+            ));
+        }
+        let inv = T::one() / dj;
+        (d[j], dinv[j]) = (dj, inv);
+        // l_ij below the diagonal, 0 on and above it
+        for (i, x) in c.iter_mut().enumerate() {
+            *x = if i > j { *x * inv } else { T::zero() };
+        }
+        l[j] = c;
+    }
+    // Z = A⁻¹ from Z L = L⁻ᵀ D⁻¹, upper triangular with diagonal D⁻¹ (Takahashi et al.
+    // 1973), columns right to left: z_ij = −Σ_{k > j} z_ik l_kj (i > j) as whole columns,
+    // the columns k > j being complete on rows > j; z_jj = 1/d_j − Σ_{k > j} z_kj l_kj;
+    // then row j by symmetry. Rows above j of each new column are overwritten by that.
+    let mut z = [[T::zero(); N]; N]; // z[column][row]
+    for j in (0..N).rev() {
+        let lj = l[j];
+        let mut c = [T::zero(); N];
+        for k in j + 1..N {
+            let w = lj[k];
+            for (x, &y) in c.iter_mut().zip(&z[k]) {
+                *x -= w * y;
+            }
+        }
+        let mut zjj = dinv[j];
+        for k in j + 1..N {
+            zjj -= c[k] * lj[k];
+        }
+        c[j] = zjj;
+        for k in j + 1..N {
+            z[k][j] = c[k];
+        }
+        z[j] = c;
+    }
+    for (column, zc) in out.chunks_mut(out_stride).zip(&z) {
+        column[..N].copy_from_slice(zc);
+    }
+    Ok(())
+}
+
+/// The most joints for which [`minv_cholesky`] runs its unrolled kernels
+/// (`spd_inverse_small`), and is faster than the ABA-based [`minv`](super::aba::minv):
+/// 0.67, 0.78 and 0.88 of its time on the UR5, the Panda arm and the xArm7
+/// (`benches/ab_rust.py`, BENCHMARKS.md). Python's `minv(method="auto")` follows it.
+pub const UNROLLED_DOF: usize = SMALL_SPD;
+
+/// `M(q)⁻¹` from the mass matrix: [`crba`](super::crba::crba), then `M = L D Lᵀ` and
+/// `M⁻¹ = L⁻ᵀ D⁻¹ L⁻¹` in place (`spd_inverse_in_place`). For the 6–7 joints of an arm
+/// this is fewer operations than the ABA-based [`minv`](super::aba::minv)'s O(n²)
+/// recursion over 6 × 6 articulated inertias; for long chains its O(n³) loses. Full and
+/// exactly symmetric. Writes `ws.minv.minv` and `ws.crba.mass_matrix` (`M`); errors where
+/// `M` is not positive definite (a joint that moves no mass or inertia).
+///
+/// # Example: one revolute joint moving a point mass m at distance l: M⁻¹ = 1 / (m l²)
+/// ```
+/// use limbkin_core::{ChainBuilder, Inertia, JointKind, SE3, Workspace, algo::cholesky::minv_cholesky};
+/// use nalgebra::Vector3;
+/// let model = ChainBuilder::<f64>::new()
+///     .joint("j", JointKind::Revolute, SE3::identity(), Vector3::z())
+///     .body("m", Inertia::point_mass(2.0, Vector3::new(0.5, 0.0, 0.0)))
+///     .build().unwrap();
+/// let mut ws = Workspace::new(&model);
+/// assert!((minv_cholesky(&model, &mut ws, &[0.3]).unwrap()[(0, 0)] - 2.0).abs() < 1e-15);
+/// ```
+#[doc(alias = "computeMinverse")]
 pub fn minv_cholesky<'w, T: Real, S: Storage>(
     model: &Model<T, S>,
     ws: &'w mut Workspace<T, S>,
     q: &[T],
 ) -> Result<&'w S::Matrix<T>> {
-    check_state(model, ws, q)?;
-    crba_unchecked(model, &mut ws.kin, &mut ws.jac, &mut ws.crba, q);
+    crba(model, ws, q)?;
     let n = model.dof();
-    let mut minv = ws.minv.minv.view_mut();
-    minv.copy_from(&ws.crba.mass_matrix.view());
-    cholesky_in_place(&mut minv)?;
-    invert_lower_in_place(&mut minv);
-    // (L⁻ᵀ L⁻¹)_ij = Σ_{k ≥ j} Linv_ki Linv_kj for i ≤ j, into the upper triangle;
-    // column by column with the diagonal last, so no entry is read after it is overwritten
-    for j in 0..n {
-        for i in 0..=j {
-            let mut s = T::zero();
-            for k in j..n {
-                s += minv[(k, i)] * minv[(k, j)];
-            }
-            minv[(i, j)] = s;
-        }
+    let (m, m_stride) = ws.crba.mass_matrix.raw();
+    let (minv, stride) = ws.minv.minv.raw_mut();
+    if n <= SMALL_SPD {
+        return spd_inverse_small(m, m_stride, minv, stride, n).map(|()| &ws.minv.minv);
     }
-    for j in 0..n {
-        for i in j + 1..n {
-            minv[(i, j)] = minv[(j, i)];
-        }
+    for c in 0..n {
+        minv[c * stride + c..c * stride + n]
+            .copy_from_slice(&m[c * m_stride + c..c * m_stride + n]);
     }
+    spd_inverse_in_place(minv, stride, n)?;
     Ok(&ws.minv.minv)
 }
 
@@ -273,6 +426,95 @@ mod tests {
         assert!(solve_damped_small(&not_pd, 2, 0.0, &mut [1.0, 1.0]).is_err());
         // the damping makes it positive definite: eigenvalues 3 + 2 and −1 + 2
         assert!(solve_damped_small(&not_pd, 2, 2.0, &mut [1.0, 1.0]).is_ok());
+    }
+
+    /// `A⁻¹ A = I` for `A = B Bᵀ + ½ I` of sizes 1 to 11 (the arm sizes and beyond),
+    /// stored with a column stride larger than `n` and NaN above the diagonal (which must
+    /// not be read); the result is exactly symmetric.
+    #[test]
+    fn inverts_spd_matrices_from_the_lower_triangle() {
+        let mut rng = SplitMix64::new(11);
+        for n in 1..=11 {
+            let stride = n + 3;
+            let bm: Vec<f64> = (0..n * n).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            let a = |i: usize, j: usize| -> f64 {
+                (0..n).map(|k| bm[i * n + k] * bm[j * n + k]).sum::<f64>()
+                    + if i == j { 0.5 } else { 0.0 }
+            };
+            let mut stored = vec![f64::NAN; stride * n];
+            for j in 0..n {
+                for i in j..n {
+                    stored[j * stride + i] = a(i, j);
+                }
+            }
+            spd_inverse_in_place(&mut stored, stride, n).unwrap();
+            let inv = |i: usize, j: usize| stored[j * stride + i];
+            for i in 0..n {
+                for j in 0..n {
+                    assert_eq!(inv(i, j).to_bits(), inv(j, i).to_bits(), "n = {n}");
+                    let e: f64 = (0..n).map(|k| inv(i, k) * a(k, j)).sum();
+                    let want = if i == j { 1.0 } else { 0.0 };
+                    assert!((e - want).abs() < 1e-11, "n = {n}, ({i}, {j}): {e}");
+                }
+            }
+        }
+        // a diagonal matrix: the reciprocals, exactly
+        let mut d = [4.0, 0.0, f64::NAN, 0.5];
+        spd_inverse_in_place(&mut d, 2, 2).unwrap();
+        assert_eq!(d, [0.25, 0.0, 0.0, 2.0]);
+    }
+
+    /// The stack version agrees with the slice version (checked above) to rounding, reads
+    /// only the lower triangle and leaves its input alone.
+    #[test]
+    fn the_small_inverse_agrees_with_the_general_one() {
+        let mut rng = SplitMix64::new(13);
+        for n in 1..=SMALL_SPD {
+            let stride = n + 1;
+            let bm: Vec<f64> = (0..n * n).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            let mut a = vec![f64::NAN; stride * n];
+            for j in 0..n {
+                for i in j..n {
+                    a[j * stride + i] = (0..n).map(|k| bm[i * n + k] * bm[j * n + k]).sum::<f64>()
+                        + if i == j { 0.5 } else { 0.0 };
+                }
+            }
+            let kept = a.clone();
+            let mut general = a.clone();
+            spd_inverse_in_place(&mut general, stride, n).unwrap();
+            let out_stride = n + 2;
+            let mut small = vec![f64::NAN; out_stride * n];
+            spd_inverse_small(&a, stride, &mut small, out_stride, n).unwrap();
+            assert!(a.iter().zip(&kept).all(|(p, q)| p.to_bits() == q.to_bits()));
+            for j in 0..n {
+                for i in 0..n {
+                    let (g, s) = (general[j * stride + i], small[j * out_stride + i]);
+                    assert!(
+                        (g - s).abs() < 1e-12 * g.abs().max(1.0),
+                        "n = {n}, ({i}, {j})"
+                    );
+                    assert_eq!(s.to_bits(), small[i * out_stride + j].to_bits());
+                }
+            }
+        }
+        let mut out = [0.0; 4];
+        assert!(spd_inverse_small(&[1.0, 2.0, f64::NAN, 1.0], 2, &mut out, 2, 2).is_err());
+        assert!(spd_inverse_small(&[f64::NAN], 1, &mut out, 1, 1).is_err());
+        assert!(spd_inverse_small(&[-1.0], 1, &mut out, 1, 1).is_err());
+    }
+
+    #[test]
+    fn the_inverse_rejects_a_matrix_that_is_not_positive_definite() {
+        // [[1, 2], [2, 1]] has eigenvalues 3 and −1: the second pivot is 1 − 4 = −3
+        assert!(matches!(
+            spd_inverse_in_place(&mut [1.0, 2.0, f64::NAN, 1.0], 2, 2),
+            Err(Error::Singular(_))
+        ));
+        assert!(spd_inverse_in_place(&mut [0.0], 1, 1).is_err());
+        assert!(spd_inverse_in_place(&mut [f64::NAN], 1, 1).is_err());
+        assert!(spd_inverse_in_place(&mut [f64::INFINITY], 1, 1).is_err());
+        // positive semidefinite [[1, 1], [1, 1]]: the second pivot is exactly 0
+        assert!(spd_inverse_in_place(&mut [1.0, 1.0, f64::NAN, 1.0], 2, 2).is_err());
     }
 
     #[test]
