@@ -402,10 +402,11 @@ class Robot:
     def minv(
         self,
         q: npt.ArrayLike,
-        method: Literal["aba", "cholesky"] = "aba",
+        method: Literal["auto", "aba", "cholesky"] = "auto",
         out: _Float64Array | None = None,
     ) -> _Float64Array:
-        """M(q)⁻¹: (dof, dof) or (B, dof, dof)."""
+        """M(q)⁻¹, full and symmetric: (dof, dof) or (B, dof, dof); method "auto" is
+        "cholesky" up to 8 joints, "aba" beyond."""
 
     def coriolis_matrix(
         self, q: npt.ArrayLike, qd: npt.ArrayLike, out: _Float64Array | None = None

@@ -48,7 +48,7 @@ WITH_OUT = tuple(name for name, m in BATCHED.items() if m["out"])
 OPTION_VALUES: dict[str, tuple[Any, ...]] = {
     "frame": ("panda_link4", "panda_leftfinger", None),
     "reference": ("local", "world", "local_world_aligned"),
-    "method": ("aba", "cholesky"),
+    "method": ("auto", "aba", "cholesky"),
 }
 State = Mapping[str, Any]  # per-state input name -> value (one state or a batch)
 

@@ -568,10 +568,10 @@ def test_mass_matrix(entry: RobotEntry, robot: limbkin.Robot, pdyn: PinDyn, stat
     assert_rel(got, want, "mass_matrix", entry.id)
 
 
-@pytest.mark.parametrize("method", ("aba", "cholesky"))
+@pytest.mark.parametrize("method", ("auto", "aba", "cholesky"))
 def test_minv(
     entry: RobotEntry, robot: limbkin.Robot, pdyn: PinDyn, states: States,
-    method: Literal["aba", "cholesky"],
+    method: Literal["auto", "aba", "cholesky"],
 ) -> None:
     S, n = states, robot.dof
     got = stacked(lambda i: checked(robot.minv(S.Q[i], method=method), (n, n)))

@@ -326,8 +326,10 @@ def test_random_model_against_pinocchio(spec: ru.RandomRobot, seed: int) -> None
     solve_tol = np.maximum(RTOL, SOLVE_RTOL * c)
     check("aba", robot.aba(Q, QD, TAU), want["aba"], solve_tol)
     check("forward_dynamics", robot.forward_dynamics(Q, QD, TAU), want["fd"], solve_tol)
-    check("minv(aba)", robot.minv(Q), want["Minv"], solve_tol)
-    check("minv(cholesky)", robot.minv(Q, method="cholesky"), want["Minv"], solve_tol)
+    for method in ("auto", "aba", "cholesky"):
+        check(f"minv({method})", robot.minv(Q, method=method), want["Minv"], solve_tol)
+    # the default "auto": the unrolled Cholesky kernels up to 8 joints, ABA beyond (1–12 here)
+    np.testing.assert_array_equal(robot.minv(Q), robot.minv(Q, method="cholesky" if robot.dof <= 8 else "aba"))
 
 
 CONTINUOUS_NO_LIMIT = """<robot name="c">
@@ -413,7 +415,7 @@ def test_random_model_identities(spec: ru.RandomRobot, seed: int) -> None:
     assert np.all(np.linalg.eigvalsh(M)[:, 0] > 0), "M is not positive definite"
     # M⁻¹ M = I
     I = np.broadcast_to(np.eye(dof), M.shape)
-    for method in ("aba", "cholesky"):
+    for method in ("auto", "aba", "cholesky"):
         check(f"minv({method}) @ M", robot.minv(Q, method=method) @ M, I,
               np.maximum(RTOL, SOLVE_RTOL * c))
     # Euler-Lagrange form
@@ -471,10 +473,9 @@ def test_chain_moving_no_inertia_is_singular(spec: ru.RandomRobot, seed: int) ->
             robot.aba(q, qd, tau)
         with pytest.raises(limbkin.SingularError):
             robot.forward_dynamics(q, qd, tau)
-        with pytest.raises(limbkin.SingularError):
-            robot.minv(q)
-        with pytest.raises(limbkin.SingularError):
-            robot.minv(q, method="cholesky")
+        for method in ("auto", "aba", "cholesky"):
+            with pytest.raises(limbkin.SingularError):
+                robot.minv(q, method=method)
     with pytest.raises(limbkin.SingularError):  # batched
         robot.aba(s.Q, s.QD, s.TAU)
     with pytest.raises(limbkin.SingularError):
@@ -494,9 +495,8 @@ def test_last_joint_moving_no_inertia_is_singular(spec: ru.RandomRobot, seed: in
     for q, qd, tau in zip(s.Q, s.QD, s.TAU):
         with pytest.raises(limbkin.SingularError):
             robot.aba(q, qd, tau)
-        with pytest.raises(limbkin.SingularError):
-            robot.minv(q)
-        with pytest.raises(limbkin.SingularError):
-            robot.minv(q, method="cholesky")
+        for method in ("auto", "aba", "cholesky"):
+            with pytest.raises(limbkin.SingularError):
+                robot.minv(q, method=method)
     with pytest.raises(limbkin.SingularError):
         robot.simulate(s.Q[0], s.QD[0], 0.01, 1e-3, method="semi_implicit_euler")

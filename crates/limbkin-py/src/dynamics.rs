@@ -4,14 +4,16 @@
 
 use crate::declare::ParseOption;
 use crate::robot::Robot;
+use limbkin_core::algo::cholesky::UNROLLED_DOF;
 use limbkin_core::algo::external::ExternalWrench;
 use limbkin_core::algo::rnea::joint_reaction_wrenches;
 use limbkin_core::{Force, Model, Reference, Workspace};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-/// `minv`'s `method`: "aba" (the ABA-based algorithm, no factorization) or "cholesky"
-/// (CRBA + Cholesky).
+/// `minv`'s `method`: "aba" (the ABA-based algorithm, no factorization), "cholesky" (CRBA,
+/// then `M = L D Lᵀ` inverted in place) or "auto" (the default: "cholesky" up to
+/// [`UNROLLED_DOF`] joints, where it is the faster, "aba" beyond).
 #[derive(Clone, Copy)]
 pub(crate) enum MinvMethod {
     Aba,
@@ -19,12 +21,14 @@ pub(crate) enum MinvMethod {
 }
 
 impl ParseOption<&str> for MinvMethod {
-    fn parse(_: &Robot, value: &str) -> PyResult<Self> {
+    fn parse(robot: &Robot, value: &str) -> PyResult<Self> {
         match value {
             "aba" => Ok(Self::Aba),
             "cholesky" => Ok(Self::Cholesky),
+            "auto" if robot.model.dof() <= UNROLLED_DOF => Ok(Self::Cholesky),
+            "auto" => Ok(Self::Aba),
             other => Err(PyValueError::new_err(format!(
-                "method: expected \"aba\" or \"cholesky\", got {other:?}"
+                "method: expected \"auto\", \"aba\" or \"cholesky\", got {other:?}"
             ))),
         }
     }

@@ -92,10 +92,12 @@ batched_methods! {
     /// mass_matrix(q, out=None) -> (dof, dof) or (B, dof, dof): M(q) by CRBA, full and symmetric.
     fn mass_matrix(q) -> [dof, dof] = |m, ws| crba(m, ws, q).map(Symmetric);
 
-    /// minv(q, method="aba", out=None) -> (dof, dof) or (B, dof, dof): M(q)⁻¹.
+    /// minv(q, method="auto", out=None) -> (dof, dof) or (B, dof, dof): M(q)⁻¹, full and symmetric.
     ///
-    /// `method`: "aba" (the ABA-based algorithm, no factorization) or "cholesky" (CRBA + Cholesky).
-    fn minv(q; method: MinvMethod = "aba") -> [dof, dof] = |m, ws| match method {
+    /// `method`: "aba" (the ABA-based algorithm, no factorization), "cholesky" (CRBA, then
+    /// M = L D Lᵀ inverted in place) or "auto": "cholesky" up to 8 joints, where it is the
+    /// faster, "aba" beyond. All three agree to rounding.
+    fn minv(q; method: MinvMethod = "auto") -> [dof, dof] = |m, ws| match method {
         MinvMethod::Aba => minv(m, ws, q),
         MinvMethod::Cholesky => minv_cholesky(m, ws, q),
     };
