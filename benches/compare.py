@@ -14,6 +14,8 @@ seconds); the ratio printed is the median of the rounds' ratios.
 
 - **single**: one state per call (``robot.fk(q)``; Pinocchio's ``pin.forwardKinematics``
   + ``pin.updateFramePlacement``, …), limbkin also with ``out=`` (a preallocated result).
+  Every loop is a list comprehension that keeps its N results (freed inside the timing), on
+  both sides; before 2026-12-25 Pinocchio's fk and J̇ loops kept none.
   Ratio = limbkin / Pinocchio; target ≤ 0.5, never > 1.
 - **batch**: one limbkin call on a (B, dof) batch (GIL released, both cores), µs per state
   and states per second, the median of 11 calls in a row (the first call of each round,
@@ -194,15 +196,24 @@ def robot_cases(rid: str, n: int, batch: int) -> Tuple[List[Case], Any, Dict[str
     b16, b6n = np.empty((batch, 4, 4)), np.empty((batch, 6, dof))
     b_n, b_nn = np.empty((batch, dof)), np.empty((batch, dof, dof))
 
-    def pin_fk() -> None:
-        for qp in QP:
-            pin.forwardKinematics(model, data, qp)
-            pin.updateFramePlacement(model, data, fid)
+    # every loop keeps its results, as a user's list comprehension does; the two-call
+    # Pinocchio loops keep the second call's. Their `if` makes the first call and is always
+    # true (forwardKinematics returns None, computeJointJacobiansTimeVariation an array): a
+    # comparison per state, cheaper than a tuple or an append. Checked below.
+    def pin_fk() -> List[Any]:
+        return [pin.updateFramePlacement(model, data, fid) for qp in QP
+                if pin.forwardKinematics(model, data, qp) is None]
 
-    def pin_jdot() -> None:
-        for qp, v in zip(QP, qd_rows):
-            pin.computeJointJacobiansTimeVariation(model, data, qp, v)
-            pin.getFrameJacobianTimeVariation(model, data, fid, LWA)
+    def pin_jdot() -> List[Any]:
+        return [pin.getFrameJacobianTimeVariation(model, data, fid, LWA) for qp, v in zip(QP, qd_rows)
+                if pin.computeJointJacobiansTimeVariation(model, data, qp, v) is not None]
+
+    for loop, name in ((pin_fk, "fk"), (pin_jdot, "jacobian_dot")):
+        kept = loop()
+        if len(kept) != n:
+            raise SystemExit(f"compare.py: Pinocchio's {name} loop kept {len(kept)} of {n} results")
+        check_same(name, kept[3].homogeneous if name == "fk" else kept[3],
+                   robot.fk(Q[3]) if name == "fk" else robot.jacobian_dot(Q[3], QD[3]))
 
     cases = [
         Case("fk", pin_fk,
@@ -249,7 +260,9 @@ def robot_cases(rid: str, n: int, batch: int) -> Tuple[List[Case], Any, Dict[str
              lambda: [pin.computeMinverse(model, data, qp) for qp in QP],
              lambda: [robot.minv(q) for q in q_rows],
              lambda: [robot.minv(q, out=out_nn) for q in q_rows],
-             lambda: robot.minv(QB), lambda: robot.minv(QB, out=b_nn), None, "minv"),
+             lambda: robot.minv(QB), lambda: robot.minv(QB, out=b_nn), None,
+             # the Rust reference runs what minv's default "auto" does
+             "minv_cholesky" if dof <= 8 else "minv"),
         Case("coriolis",
              lambda: [pin.computeCoriolisMatrix(model, data, qp, v) for qp, v in zip(QP, qd_rows)],
              lambda: [robot.coriolis_matrix(q, v) for q, v in zip(q_rows, qd_rows)],
