@@ -161,6 +161,68 @@ fn rnea_dh_unchecked<T: Real, S: Storage>(
     }
 }
 
+/// [`gravity_torques`] in the links' DH frames, on checked inputs: `−g` rotated down the
+/// chain (with no velocity, an axis shift adds nothing to an acceleration), then from the
+/// tip the composite mass `M_k` and first moment `H_k = Σ_{i ≥ k} m_i c_i` of the links
+/// each joint carries, in that joint's frame; the wrench joint `k` transmits is
+/// `[M_k a_k; H_k × a_k]` (every body has the base's acceleration `a = −g`), so
+/// `τ_k = (H_k × a_k)_z` (revolute) or `M_k a_{k,z}` (prismatic). Going up a link, `H`
+/// moves as a mass-weighted point: `H ← Rx(α)(Rz(θ)(H + M d ẑ) + M a x̂)`. Writes `tau`;
+/// the DH scratch of `ws` holds the angles and the `a_k`.
+fn gravity_dh_unchecked<T: Real, S: Storage>(
+    model: &Model<T, S>,
+    ws: &mut CrbaData<T, S>,
+    tau: &mut [T],
+    q: &[T],
+) {
+    use crate::storage::{JacobianBuf, VectorBuf};
+    let joints = model.joints();
+    let (cos, sin, dd) = (
+        ws.dh_cos.as_mut_slice(),
+        ws.dh_sin.as_mut_slice(),
+        ws.dh_d.as_mut_slice(),
+    );
+    link_angles(joints, q, cos, sin, dd);
+    let accelerations = ws.dh_wrench.as_mut_slice();
+    let g = joints[0].dh.base_frame.rotation.tr_mul(model.gravity());
+    let [mut ax, mut ay, mut az] = [-g.x, -g.y, -g.z];
+    for (k, joint) in joints.iter().enumerate() {
+        // Rx(α)ᵀ, then Rz(θ)ᵀ
+        let (c, s) = (joint.dh.cos_alpha, joint.dh.sin_alpha);
+        (ay, az) = (c * ay + s * az, c * az - s * ay);
+        let (ct, st) = (cos[k], sin[k]);
+        (ax, ay) = (ct * ax + st * ay, ct * ay - st * ax);
+        accelerations[6 * k..6 * k + 3].copy_from_slice(&[ax, ay, az]);
+    }
+    let z = T::zero();
+    let (mut mass, [mut hx, mut hy, mut hz]) = (z, [z; 3]);
+    for k in (0..joints.len()).rev() {
+        let joint = &joints[k];
+        let body = &joint.dh.body;
+        mass += body.mass;
+        (hx, hy, hz) = (
+            hx + body.first_moment.x,
+            hy + body.first_moment.y,
+            hz + body.first_moment.z,
+        );
+        let a = &accelerations[6 * k..6 * k + 3];
+        tau[k] = match joint.kind {
+            JointKind::Revolute => hx * a[1] - hy * a[0],
+            JointKind::Prismatic => mass * a[2],
+        };
+        if k > 0 {
+            // into link k − 1's frame: Tz(d), Rz(θ), Tx(a), Rx(α), as `wrench_up`
+            let dh = &joint.dh;
+            let (ct, st) = (cos[k], sin[k]);
+            hz += mass * dd[k];
+            (hx, hy) = (ct * hx - st * hy, st * hx + ct * hy);
+            hx += mass * dh.a;
+            let (c, s) = (dh.cos_alpha, dh.sin_alpha);
+            (hy, hz) = (c * hy - s * hz, s * hy + c * hz);
+        }
+    }
+}
+
 /// `I a + v ×* (I v)` for a body of mass `m`, first moment `h` and rotational inertia `I_o`
 /// about the frame origin: `I m = [m v − h × ω; I_o ω + h × v]` for `m = [v; ω]`, and
 /// `v ×* [p; L] = [ω × p; ω × L + v × p]`.
@@ -280,7 +342,8 @@ pub fn rnea<'w, T: Real, S: Storage>(
     Ok(&ws.rnea.tau)
 }
 
-/// Generalized gravity `g(q) = ID(q, 0, 0)` (Pinocchio's `computeGeneralizedGravity`).
+/// Generalized gravity `g(q) = ID(q, 0, 0)` (Pinocchio's `computeGeneralizedGravity`): the
+/// weights of the subtrees (module docs), in the links' DH frames when the model has them.
 #[doc(alias = "computeGeneralizedGravity")]
 pub fn gravity_torques<'w, T: Real, S: Storage>(
     model: &Model<T, S>,
@@ -288,7 +351,11 @@ pub fn gravity_torques<'w, T: Real, S: Storage>(
     q: &[T],
 ) -> Result<&'w S::Vector<T>> {
     check_state(model, ws, q)?;
-    gravity_unchecked(model, &mut ws.kin, &mut ws.rnea, q);
+    if model.has_dh_frames() {
+        gravity_dh_unchecked(model, &mut ws.crba, ws.rnea.tau.as_mut_slice(), q);
+    } else {
+        gravity_unchecked(model, &mut ws.kin, &mut ws.rnea, q);
+    }
     Ok(&ws.rnea.tau)
 }
 
@@ -426,6 +493,11 @@ mod tests {
                     let err = (&h - &ws.rnea.tau).amax() / (1.0 + ws.rnea.tau.amax());
                     assert!(err <= 1e-12, "{} h ({n} joints): {err:e}", model.name());
                 }
+                // g(q) by the subtrees' weights in the DH frames, against the same in WORLD
+                let g = gravity_torques(model, &mut ws, &q).unwrap().clone();
+                gravity_unchecked(model, &mut ws.kin, &mut ws.rnea, &q);
+                let err = (&g - &ws.rnea.tau).amax() / (1.0 + ws.rnea.tau.amax());
+                assert!(err <= 1e-12, "{} g ({n} joints): {err:e}", model.name());
             }
         }
         assert!(
