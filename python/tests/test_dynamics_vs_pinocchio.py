@@ -576,6 +576,7 @@ def test_minv(
     S, n = states, robot.dof
     got = stacked(lambda i: checked(robot.minv(S.Q[i], method=method), (n, n)))
     want = stacked(lambda i: pdyn.minv(S.Q[i]))
+    assert np.array_equal(got, np.swapaxes(got, 1, 2)), "M^-1 must be exactly symmetric"
     assert_distinct(want, stacked(lambda i: pdyn.mass_matrix(S.Q[i])), "M instead of M^-1")
     assert_rel(got, want, f"minv {method}", entry.id)
     eye = np.broadcast_to(np.eye(n), want.shape)

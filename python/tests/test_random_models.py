@@ -416,8 +416,9 @@ def test_random_model_identities(spec: ru.RandomRobot, seed: int) -> None:
     # M⁻¹ M = I
     I = np.broadcast_to(np.eye(dof), M.shape)
     for method in ("auto", "aba", "cholesky"):
-        check(f"minv({method}) @ M", robot.minv(Q, method=method) @ M, I,
-              np.maximum(RTOL, SOLVE_RTOL * c))
+        Minv = robot.minv(Q, method=method)
+        np.testing.assert_array_equal(Minv, np.swapaxes(Minv, 1, 2), err_msg=f"minv({method}) not symmetric")
+        check(f"minv({method}) @ M", Minv @ M, I, np.maximum(RTOL, SOLVE_RTOL * c))
     # Euler-Lagrange form
     C = robot.coriolis_matrix(Q, QD)
     check("C qd = h - g", np.einsum("bij,bj->bi", C, QD), h - g, scale=np.maximum(1.0, np.abs(h).max(1)))

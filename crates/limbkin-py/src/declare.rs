@@ -414,7 +414,7 @@ impl RowValue for &DMatrix<f64> {
 }
 
 /// A matrix that is exactly symmetric — both triangles written from the same numbers, as
-/// `crba` writes M(q) — so its column-major storage is already its row-major layout: one
+/// `crba` writes M(q) and both `minv` algorithms M(q)⁻¹ — so its column-major storage is already its row-major layout: one
 /// copy instead of a transposition (for M of 7 joints, ~10 ns a row).
 pub(crate) struct Symmetric<'a>(pub &'a DMatrix<f64>);
 

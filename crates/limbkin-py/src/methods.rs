@@ -100,7 +100,8 @@ batched_methods! {
     fn minv(q; method: MinvMethod = "auto") -> [dof, dof] = |m, ws| match method {
         MinvMethod::Aba => minv(m, ws, q),
         MinvMethod::Cholesky => minv_cholesky(m, ws, q),
-    };
+    }
+    .map(Symmetric);
 
     /// coriolis_matrix(q, qd, out=None) -> (dof, dof) or (B, dof, dof)
     ///
