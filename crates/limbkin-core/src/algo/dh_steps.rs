@@ -133,7 +133,8 @@ pub(crate) fn dh_chain<T: Real>(
 #[inline(always)]
 pub(crate) fn motion_down<T: Real>(m: &mut [T; 6], dh: &DhLink<T>, (ct, st): (T, T), d: T) {
     let [vx, vy, vz, wx, wy, wz] = *m;
-    // Rx(α)ᵀ
+    // Rx(α)ᵀ (multiplied out even for the right angles: a branch per step cost more in the
+    // CRBA's and RNEA's loops than the products, A/B 1.05–1.07 on the 7-joint arms)
     let (c, s) = (dh.cos_alpha, dh.sin_alpha);
     let (vy, vz) = (c * vy + s * vz, c * vz - s * vy);
     let (wy, wz) = (c * wy + s * wz, c * wz - s * wy);
@@ -162,11 +163,43 @@ pub(crate) fn wrench_up<T: Real>(w: &mut [T; 6], dh: &DhLink<T>, (ct, st): (T, T
     // Tx(a): t × f = a (0, −f_z, f_y)
     let a = dh.a;
     let (ny, nz) = (ny - a * fz, nz + a * fy);
-    // Rx(α)
+    // Rx(α) (multiplied out: see `motion_down`)
     let (c, s) = (dh.cos_alpha, dh.sin_alpha);
     let (fy, fz) = (c * fy - s * fz, s * fy + c * fz);
     let (ny, nz) = (c * ny - s * nz, s * ny + c * nz);
     *w = [fx, fy, fz, nx, ny, nz];
+}
+
+/// `Rx(α)` on the `(y, z)` components of a vector: `(c y − s z, s y + c z)`, a swap and
+/// sign changes for the right-angle twists (`DhLink::twist`; their `(c, s)` are exactly 0
+/// and ±1, so the products would give the same numbers, up to the sign of a zero).
+#[inline(always)]
+pub(crate) fn rot_x<T: Real>(dh: &DhLink<T>, (y, z): (T, T)) -> (T, T) {
+    match dh.twist {
+        RightAngle::Zero => (y, z),
+        RightAngle::Quarter => (-z, y),
+        RightAngle::MinusQuarter => (z, -y),
+        RightAngle::Half => (-y, -z),
+        RightAngle::General => {
+            let (c, s) = (dh.cos_alpha, dh.sin_alpha);
+            (c * y - s * z, s * y + c * z)
+        }
+    }
+}
+
+/// `Rx(α)ᵀ` on the `(y, z)` components: `(c y + s z, c z − s y)` (see [`rot_x`]).
+#[inline(always)]
+pub(crate) fn rot_x_t<T: Real>(dh: &DhLink<T>, (y, z): (T, T)) -> (T, T) {
+    match dh.twist {
+        RightAngle::Zero => (y, z),
+        RightAngle::Quarter => (z, -y),
+        RightAngle::MinusQuarter => (-z, y),
+        RightAngle::Half => (-y, -z),
+        RightAngle::General => {
+            let (c, s) = (dh.cos_alpha, dh.sin_alpha);
+            (c * y + s * z, c * z - s * y)
+        }
+    }
 }
 
 /// `S_kᵀ w`: the moment about `z` (revolute) or the force along `z` (prismatic).

@@ -29,7 +29,7 @@
 //!                 f_i = oX_i⁻* F;  τ_i = S_iᵀ f_i                            (joint frame)
 //! ```
 
-use super::dh_steps::{link_angles, motion_down, project, wrench_up};
+use super::dh_steps::{link_angles, motion_down, project, rot_x, rot_x_t, wrench_up};
 use super::external::{gather_external, ExternalWrench};
 use super::kinematics::forward_kinematics_unchecked;
 use crate::error::{check_state, check_vector, Result};
@@ -188,8 +188,7 @@ fn gravity_dh_unchecked<T: Real, S: Storage>(
     let [mut ax, mut ay, mut az] = [-g.x, -g.y, -g.z];
     for (k, joint) in joints.iter().enumerate() {
         // Rx(α)ᵀ, then Rz(θ)ᵀ
-        let (c, s) = (joint.dh.cos_alpha, joint.dh.sin_alpha);
-        (ay, az) = (c * ay + s * az, c * az - s * ay);
+        (ay, az) = rot_x_t(&joint.dh, (ay, az));
         let (ct, st) = (cos[k], sin[k]);
         (ax, ay) = (ct * ax + st * ay, ct * ay - st * ax);
         accelerations[6 * k..6 * k + 3].copy_from_slice(&[ax, ay, az]);
@@ -217,8 +216,7 @@ fn gravity_dh_unchecked<T: Real, S: Storage>(
             hz += mass * dd[k];
             (hx, hy) = (ct * hx - st * hy, st * hx + ct * hy);
             hx += mass * dh.a;
-            let (c, s) = (dh.cos_alpha, dh.sin_alpha);
-            (hy, hz) = (c * hy - s * hz, s * hy + c * hz);
+            (hy, hz) = rot_x(dh, (hy, hz));
         }
     }
 }
