@@ -197,8 +197,9 @@ fn spd_inverse_fixed<T: Real, const N: usize>(
 /// (`benches/ab_rust.py`, BENCHMARKS.md). Python's `minv(method="auto")` follows it.
 pub const UNROLLED_DOF: usize = SMALL_SPD;
 
-/// `M(q)⁻¹` from the mass matrix: [`crba`](super::crba::crba), then `M = L D Lᵀ` and
-/// `M⁻¹ = L⁻ᵀ D⁻¹ L⁻¹` in place (`spd_inverse_in_place`). For the 6–7 joints of an arm
+/// `M(q)⁻¹` from the mass matrix: [`crba`], then `M = L D Lᵀ` and
+/// `M⁻¹ = L⁻ᵀ D⁻¹ L⁻¹` (`spd_inverse_small` up to [`UNROLLED_DOF`] joints,
+/// `spd_inverse_in_place` beyond). For the 6–7 joints of an arm
 /// this is fewer operations than the ABA-based [`minv`](super::aba::minv)'s O(n²)
 /// recursion over 6 × 6 articulated inertias; for long chains its O(n³) loses. Full and
 /// exactly symmetric. Writes `ws.minv.minv` and `ws.crba.mass_matrix` (`M`); errors where
