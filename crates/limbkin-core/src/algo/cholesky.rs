@@ -83,14 +83,15 @@ pub(crate) fn spd_inverse_in_place<T: Real>(a: &mut [T], stride: usize, n: usize
     Ok(())
 }
 
-/// [`spd_inverse_in_place`] for `n ≤` [`SMALL_SPD`] (the arms), with `n` a constant
-/// ([`spd_inverse_fixed`]), so that the loops are unrolled and no index is checked: the
-/// slice version spends most of its instructions on loop bounds at these sizes (callgrind,
-/// the Panda's `minv_cholesky` after CRBA: about 6,500 instructions there, 2,200 here).
-/// Reads `A`'s lower triangle from `a` (column-major, column stride `stride`; left
-/// unchanged) and writes the full, exactly symmetric `A⁻¹` to `out` (column stride
-/// `out_stride`). Errors as [`spd_inverse_in_place`] does.
-pub(crate) fn spd_inverse_small<T: Real>(
+/// `A⁻¹` of a symmetric positive definite `n × n` `A` into `out`: `A`'s lower triangle is
+/// read from `a` (column-major, column stride `stride`; left unchanged), the full, exactly
+/// symmetric `A⁻¹` written to `out` (column stride `out_stride`). Up to [`SMALL_SPD`]
+/// (the arms) `n` is a constant ([`spd_inverse_fixed`]), so that the loops are unrolled
+/// and no index is checked: the slice version spends most of its instructions on loop
+/// bounds at these sizes (callgrind, the Panda's `minv_cholesky` after CRBA: about 6,500
+/// instructions there, 2,200 here). Beyond, the lower triangle is copied to `out` and
+/// inverted there by [`spd_inverse_in_place`]. Errors as that does.
+pub(crate) fn spd_inverse<T: Real>(
     a: &[T],
     stride: usize,
     out: &mut [T],
@@ -100,7 +101,7 @@ pub(crate) fn spd_inverse_small<T: Real>(
     let fits = |len: usize, stride: usize| n == 0 || (stride >= n && len >= (n - 1) * stride + n);
     assert!(
         fits(a.len(), stride) && fits(out.len(), out_stride),
-        "spd_inverse_small: buffers too small for {n} × {n}"
+        "spd_inverse: buffers too small for {n} × {n}"
     );
     match n {
         0 => Ok(()),
@@ -112,11 +113,17 @@ pub(crate) fn spd_inverse_small<T: Real>(
         6 => spd_inverse_fixed::<T, 6>(a, stride, out, out_stride),
         7 => spd_inverse_fixed::<T, 7>(a, stride, out, out_stride),
         8 => spd_inverse_fixed::<T, 8>(a, stride, out, out_stride),
-        _ => panic!("spd_inverse_small: n = {n} > {SMALL_SPD}"),
+        _ => {
+            for c in 0..n {
+                out[c * out_stride + c..c * out_stride + n]
+                    .copy_from_slice(&a[c * stride + c..c * stride + n]);
+            }
+            spd_inverse_in_place(out, out_stride, n)
+        }
     }
 }
 
-/// [`spd_inverse_small`] for `n = N`, in `N × N` arrays on the stack: `A = L D Lᵀ`, then
+/// [`spd_inverse`] for `n = N`, in `N × N` arrays on the stack: `A = L D Lᵀ`, then
 /// `A⁻¹` straight from `L` and `D` without forming `L⁻¹` (about `n³/3` multiply-adds).
 /// Every inner loop runs over whole columns (length `N`, unrolled and paired into SIMD
 /// lanes), with zeros or ignored rows where the triangular loops would stop: LLVM does not
@@ -192,14 +199,13 @@ fn spd_inverse_fixed<T: Real, const N: usize>(
 }
 
 /// The most joints for which [`minv_cholesky`] runs its unrolled kernels
-/// (`spd_inverse_small`), and is faster than the ABA-based [`minv`](super::aba::minv):
+/// (`spd_inverse`), and is faster than the ABA-based [`minv`](super::aba::minv):
 /// 0.67, 0.78 and 0.88 of its time on the UR5, the Panda arm and the xArm7
 /// (`benches/ab_rust.py`, BENCHMARKS.md). Python's `minv(method="auto")` follows it.
 pub const UNROLLED_DOF: usize = SMALL_SPD;
 
 /// `M(q)⁻¹` from the mass matrix: [`crba`], then `M = L D Lᵀ` and
-/// `M⁻¹ = L⁻ᵀ D⁻¹ L⁻¹` (`spd_inverse_small` up to [`UNROLLED_DOF`] joints,
-/// `spd_inverse_in_place` beyond). For the 6–7 joints of an arm
+/// `M⁻¹ = L⁻ᵀ D⁻¹ L⁻¹` (`spd_inverse`: unrolled up to [`UNROLLED_DOF`] joints). For the 6–7 joints of an arm
 /// this is fewer operations than the ABA-based [`minv`](super::aba::minv)'s O(n²)
 /// recursion over 6 × 6 articulated inertias; for long chains its O(n³) loses. Full and
 /// exactly symmetric. Writes `ws.minv.minv` and `ws.crba.mass_matrix` (`M`); errors where
@@ -226,14 +232,7 @@ pub fn minv_cholesky<'w, T: Real, S: Storage>(
     let n = model.dof();
     let (m, m_stride) = ws.crba.mass_matrix.raw();
     let (minv, stride) = ws.minv.minv.raw_mut();
-    if n <= SMALL_SPD {
-        return spd_inverse_small(m, m_stride, minv, stride, n).map(|()| &ws.minv.minv);
-    }
-    for c in 0..n {
-        minv[c * stride + c..c * stride + n]
-            .copy_from_slice(&m[c * m_stride + c..c * m_stride + n]);
-    }
-    spd_inverse_in_place(minv, stride, n)?;
+    spd_inverse(m, m_stride, minv, stride, n)?;
     Ok(&ws.minv.minv)
 }
 
@@ -429,6 +428,29 @@ mod tests {
         assert!(solve_damped_small(&not_pd, 2, 2.0, &mut [1.0, 1.0]).is_ok());
     }
 
+    /// The lower triangle of `A = B Bᵀ + shift · I` for a random `n × n` `B`, column-major
+    /// with column stride `stride` and NaN above the diagonal (which must not be read), and
+    /// `A` itself as a function of `(i, j)`.
+    fn random_spd(
+        rng: &mut SplitMix64,
+        n: usize,
+        stride: usize,
+        shift: f64,
+    ) -> (Vec<f64>, impl Fn(usize, usize) -> f64) {
+        let bm: Vec<f64> = (0..n * n).map(|_| rng.uniform(-1.0, 1.0)).collect();
+        let a = move |i: usize, j: usize| -> f64 {
+            (0..n).map(|k| bm[i * n + k] * bm[j * n + k]).sum::<f64>()
+                + if i == j { shift } else { 0.0 }
+        };
+        let mut stored = vec![f64::NAN; stride * n];
+        for j in 0..n {
+            for i in j..n {
+                stored[j * stride + i] = a(i, j);
+            }
+        }
+        (stored, a)
+    }
+
     /// `A⁻¹ A = I` for `A = B Bᵀ + ½ I` of sizes 1 to 11 (the arm sizes and beyond),
     /// stored with a column stride larger than `n` and NaN above the diagonal (which must
     /// not be read); the result is exactly symmetric.
@@ -437,17 +459,7 @@ mod tests {
         let mut rng = SplitMix64::new(11);
         for n in 1..=11 {
             let stride = n + 3;
-            let bm: Vec<f64> = (0..n * n).map(|_| rng.uniform(-1.0, 1.0)).collect();
-            let a = |i: usize, j: usize| -> f64 {
-                (0..n).map(|k| bm[i * n + k] * bm[j * n + k]).sum::<f64>()
-                    + if i == j { 0.5 } else { 0.0 }
-            };
-            let mut stored = vec![f64::NAN; stride * n];
-            for j in 0..n {
-                for i in j..n {
-                    stored[j * stride + i] = a(i, j);
-                }
-            }
+            let (mut stored, a) = random_spd(&mut rng, n, stride, 0.5);
             spd_inverse_in_place(&mut stored, stride, n).unwrap();
             let inv = |i: usize, j: usize| stored[j * stride + i];
             for i in 0..n {
@@ -465,27 +477,21 @@ mod tests {
         assert_eq!(d, [0.25, 0.0, 0.0, 2.0]);
     }
 
-    /// The stack version agrees with the slice version (checked above) to rounding, reads
-    /// only the lower triangle and leaves its input alone.
+    /// `spd_inverse` (the unrolled kernels up to `SMALL_SPD`, the slice version beyond)
+    /// agrees with the slice version (checked above) to rounding, reads only the lower
+    /// triangle and leaves its input alone.
     #[test]
-    fn the_small_inverse_agrees_with_the_general_one() {
+    fn the_unrolled_inverse_agrees_with_the_general_one() {
         let mut rng = SplitMix64::new(13);
-        for n in 1..=SMALL_SPD {
+        for n in 1..=SMALL_SPD + 2 {
             let stride = n + 1;
-            let bm: Vec<f64> = (0..n * n).map(|_| rng.uniform(-1.0, 1.0)).collect();
-            let mut a = vec![f64::NAN; stride * n];
-            for j in 0..n {
-                for i in j..n {
-                    a[j * stride + i] = (0..n).map(|k| bm[i * n + k] * bm[j * n + k]).sum::<f64>()
-                        + if i == j { 0.5 } else { 0.0 };
-                }
-            }
+            let (a, _) = random_spd(&mut rng, n, stride, 0.5);
             let kept = a.clone();
             let mut general = a.clone();
             spd_inverse_in_place(&mut general, stride, n).unwrap();
             let out_stride = n + 2;
             let mut small = vec![f64::NAN; out_stride * n];
-            spd_inverse_small(&a, stride, &mut small, out_stride, n).unwrap();
+            spd_inverse(&a, stride, &mut small, out_stride, n).unwrap();
             assert!(a.iter().zip(&kept).all(|(p, q)| p.to_bits() == q.to_bits()));
             for j in 0..n {
                 for i in 0..n {
@@ -499,9 +505,9 @@ mod tests {
             }
         }
         let mut out = [0.0; 4];
-        assert!(spd_inverse_small(&[1.0, 2.0, f64::NAN, 1.0], 2, &mut out, 2, 2).is_err());
-        assert!(spd_inverse_small(&[f64::NAN], 1, &mut out, 1, 1).is_err());
-        assert!(spd_inverse_small(&[-1.0], 1, &mut out, 1, 1).is_err());
+        assert!(spd_inverse(&[1.0, 2.0, f64::NAN, 1.0], 2, &mut out, 2, 2).is_err());
+        assert!(spd_inverse(&[f64::NAN], 1, &mut out, 1, 1).is_err());
+        assert!(spd_inverse(&[-1.0], 1, &mut out, 1, 1).is_err());
     }
 
     #[test]

@@ -40,16 +40,8 @@ pub(crate) fn link_angles<T: Real>(
         let (c, s) = (cos[i], sin[i]);
         (cos[i], sin[i], d[i]) = match j.kind {
             JointKind::Revolute => {
-                let (c, s) = match dh.offset {
-                    RightAngle::Zero => (c, s),
-                    RightAngle::Quarter => (-s, c),
-                    RightAngle::MinusQuarter => (s, -c),
-                    RightAngle::Half => (-c, -s),
-                    RightAngle::General => {
-                        let (c0, s0) = (dh.cos_theta0, dh.sin_theta0);
-                        (c * c0 - s * s0, s * c0 + c * s0)
-                    }
-                };
+                // (cos, sin) of θ0 + q: (cos q, sin q) turned by θ0
+                let (c, s) = turn(dh.offset, (dh.cos_theta0, dh.sin_theta0), (c, s));
                 (c, s, dh.d0)
             }
             JointKind::Prismatic => (dh.cos_theta0, dh.sin_theta0, dh.d0 + q[i]),
@@ -170,36 +162,36 @@ pub(crate) fn wrench_up<T: Real>(w: &mut [T; 6], dh: &DhLink<T>, (ct, st): (T, T
     *w = [fx, fy, fz, nx, ny, nz];
 }
 
-/// `Rx(α)` on the `(y, z)` components of a vector: `(c y − s z, s y + c z)`, a swap and
-/// sign changes for the right-angle twists (`DhLink::twist`; their `(c, s)` are exactly 0
-/// and ±1, so the products would give the same numbers, up to the sign of a zero).
+/// `(c x − s y, s x + c y)`: the pair `(x, y)` turned by an angle of right-angle class
+/// `class` whose cosine and sine are `(c, s)` — a swap and sign changes for the right
+/// angles (their `(c, s)` are exactly 0 and ±1, so the products would give the same
+/// numbers, up to the sign of a zero).
 #[inline(always)]
-pub(crate) fn rot_x<T: Real>(dh: &DhLink<T>, (y, z): (T, T)) -> (T, T) {
-    match dh.twist {
-        RightAngle::Zero => (y, z),
-        RightAngle::Quarter => (-z, y),
-        RightAngle::MinusQuarter => (z, -y),
-        RightAngle::Half => (-y, -z),
-        RightAngle::General => {
-            let (c, s) = (dh.cos_alpha, dh.sin_alpha);
-            (c * y - s * z, s * y + c * z)
-        }
+pub(crate) fn turn<T: Real>(class: RightAngle, (c, s): (T, T), (x, y): (T, T)) -> (T, T) {
+    match class {
+        RightAngle::Zero => (x, y),
+        RightAngle::Quarter => (-y, x),
+        RightAngle::MinusQuarter => (y, -x),
+        RightAngle::Half => (-x, -y),
+        RightAngle::General => (c * x - s * y, s * x + c * y),
     }
 }
 
-/// `Rx(α)ᵀ` on the `(y, z)` components: `(c y + s z, c z − s y)` (see [`rot_x`]).
+/// `Rx(α)` on the `(y, z)` components of a vector ([`turn`] by the twist).
 #[inline(always)]
-pub(crate) fn rot_x_t<T: Real>(dh: &DhLink<T>, (y, z): (T, T)) -> (T, T) {
-    match dh.twist {
-        RightAngle::Zero => (y, z),
-        RightAngle::Quarter => (z, -y),
-        RightAngle::MinusQuarter => (-z, y),
-        RightAngle::Half => (-y, -z),
-        RightAngle::General => {
-            let (c, s) = (dh.cos_alpha, dh.sin_alpha);
-            (c * y + s * z, c * z - s * y)
-        }
-    }
+pub(crate) fn rot_x<T: Real>(dh: &DhLink<T>, yz: (T, T)) -> (T, T) {
+    turn(dh.twist, (dh.cos_alpha, dh.sin_alpha), yz)
+}
+
+/// `Rx(α)ᵀ = Rx(−α)` on the `(y, z)` components: `(c y + s z, c z − s y)`.
+#[inline(always)]
+pub(crate) fn rot_x_t<T: Real>(dh: &DhLink<T>, yz: (T, T)) -> (T, T) {
+    let reversed = match dh.twist {
+        RightAngle::Quarter => RightAngle::MinusQuarter,
+        RightAngle::MinusQuarter => RightAngle::Quarter,
+        class => class,
+    };
+    turn(reversed, (dh.cos_alpha, -dh.sin_alpha), yz)
 }
 
 /// `S_kᵀ w`: the moment about `z` (revolute) or the force along `z` (prismatic).

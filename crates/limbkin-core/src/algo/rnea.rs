@@ -99,6 +99,24 @@ pub(crate) fn rnea_unchecked<T: Real, S: Storage>(
     Ok(())
 }
 
+/// The links' angles at `q` (`link_angles`, into the DH scratch of `ws`): `(cos, sin, d)`,
+/// and the scratch of six numbers per link that the DH recursions keep between passes.
+#[allow(clippy::type_complexity)]
+fn angles_and_scratch<'w, T: Real, S: Storage>(
+    joints: &[crate::model::joint::Joint<T>],
+    q: &[T],
+    ws: &'w mut CrbaData<T, S>,
+) -> (&'w [T], &'w [T], &'w [T], &'w mut [T]) {
+    use crate::storage::{JacobianBuf, VectorBuf};
+    let (cos, sin, dd) = (
+        ws.dh_cos.as_mut_slice(),
+        ws.dh_sin.as_mut_slice(),
+        ws.dh_d.as_mut_slice(),
+    );
+    link_angles(joints, q, cos, sin, dd);
+    (cos, sin, dd, ws.dh_wrench.as_mut_slice())
+}
+
 /// The recursion in the links' DH frames (module docs), on checked inputs, without
 /// external wrenches; `qd`/`qdd` of `None` mean zero. Writes `tau` only; the DH scratch of
 /// `ws` (angles, and the body wrenches between the passes) is its working space.
@@ -110,15 +128,8 @@ fn rnea_dh_unchecked<T: Real, S: Storage>(
     qd: Option<&[T]>,
     qdd: Option<&[T]>,
 ) {
-    use crate::storage::{JacobianBuf, VectorBuf};
     let joints = model.joints();
-    let (cos, sin, dd) = (
-        ws.dh_cos.as_mut_slice(),
-        ws.dh_sin.as_mut_slice(),
-        ws.dh_d.as_mut_slice(),
-    );
-    link_angles(joints, q, cos, sin, dd);
-    let wrenches = ws.dh_wrench.as_mut_slice();
+    let (cos, sin, dd, wrenches) = angles_and_scratch(joints, q, ws);
     let z = T::zero();
     // the base's acceleration −g, in F_0's axes
     let g = joints[0].dh.base_frame.rotation.tr_mul(model.gravity());
@@ -175,15 +186,8 @@ fn gravity_dh_unchecked<T: Real, S: Storage>(
     tau: &mut [T],
     q: &[T],
 ) {
-    use crate::storage::{JacobianBuf, VectorBuf};
     let joints = model.joints();
-    let (cos, sin, dd) = (
-        ws.dh_cos.as_mut_slice(),
-        ws.dh_sin.as_mut_slice(),
-        ws.dh_d.as_mut_slice(),
-    );
-    link_angles(joints, q, cos, sin, dd);
-    let accelerations = ws.dh_wrench.as_mut_slice();
+    let (cos, sin, dd, accelerations) = angles_and_scratch(joints, q, ws);
     let g = joints[0].dh.base_frame.rotation.tr_mul(model.gravity());
     let [mut ax, mut ay, mut az] = [-g.x, -g.y, -g.z];
     for (k, joint) in joints.iter().enumerate() {
