@@ -16,12 +16,13 @@
 //! machine (a shared VM's speed drifts by 2× over tenths of a second).
 //!
 //! Two more names serve `benches/compare.py`'s batched FK + Jacobian: `fk_jacobian`, the
-//! kernel of the Python module's fused batch (the tip pose as a row-major 4 × 4 and the
-//! LOCAL_WORLD_ALIGNED Jacobian row-major into one buffer per state, as the module writes
-//! its output arrays) on one thread, and `fk_jacobian_all`, the same on every CPU
-//! (`std::thread::available_parallelism` threads, each with its own workspace and its own
-//! share of the states and of the output; the time is from the moment all threads are
-//! released together to the last one's end, per state): the machine's limit for that batch.
+//! kernel of the Python module's fused batch (`fk_jacobian_batch::frame_poses_and_jacobians`:
+//! the tip poses row-major 4 × 4 and the LOCAL_WORLD_ALIGNED Jacobians row-major, into one
+//! array each, four states at a time, as the module writes its outputs) on one thread, and
+//! `fk_jacobian_all`, the same on every CPU (`std::thread::available_parallelism` threads,
+//! each with its own workspace and its own share of the states and outputs; the time is from
+//! the moment all threads are released together to the last one's end, per state): the
+//! machine's limit for that batch.
 //! And `minv_cholesky`: `M⁻¹` by CRBA and `L D Lᵀ`, which the Python module's `minv` runs
 //! by default up to 8 joints (bench-cpp's `minv` is the ABA-based one, as Pinocchio's).
 
@@ -29,7 +30,9 @@ use std::hint::black_box;
 use std::sync::Barrier;
 use std::time::Instant;
 
-use limbkin_core::algo::{aba, cholesky, coriolis, crba, jacobian, kinematics, rnea};
+use limbkin_core::algo::{
+    aba, cholesky, coriolis, crba, fk_jacobian_batch, jacobian, kinematics, rnea,
+};
 use limbkin_core::parse::urdf::UrdfOptions;
 use limbkin_core::{Model, Reference, Workspace};
 
@@ -79,59 +82,58 @@ fn time_burst(n_states: usize, k0: usize, count: usize, mut run: impl FnMut(usiz
     t0.elapsed().as_secs_f64() * 1e6 / count as f64
 }
 
-/// The fused kernel of the Python module's `fk_jacobian` batch for state `q`: the tip pose
-/// (row-major 4 × 4) into `out[..16]` and the Jacobian (row-major 6 × n) into `out[16..]`.
-fn fk_jacobian_row(model: &Model<f64>, ws: &mut Workspace<f64>, q: &[f64], out: &mut [f64]) {
-    let (pose, jac) = out.split_at_mut(16);
-    let tip = model.tip();
-    let lwa = Reference::LocalWorldAligned;
-    if let Ok(m) = jacobian::frame_jacobian_row_major(model, ws, q, tip, lwa, jac) {
-        for r in 0..3 {
-            for c in 0..3 {
-                pose[4 * r + c] = m.rotation[(r, c)];
-            }
-            pose[4 * r + 3] = m.translation[r];
-        }
-        pose[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
-    }
-}
-
-/// µs per state of [`fk_jacobian_row`] over `count` states from `k0` on `threads` threads,
-/// each with its own workspace, its share of the states and of `out` (`count` rows): from
-/// the moment all threads leave a barrier (after 16 untimed rows each) to the last one's
+/// µs per state of the Python module's fused `fk_jacobian` batch kernel
+/// ([`fk_jacobian_batch::frame_poses_and_jacobians`]: the tip pose row-major 4 × 4 and the
+/// LOCAL_WORLD_ALIGNED Jacobian row-major, into one array each, as the module writes them)
+/// over `count` states from `k0` on `threads` threads, each with its own workspace, its
+/// share of the states (copied one after the other, as a numpy batch holds them) and its own
+/// outputs, run once untimed: from the moment all threads leave a barrier to the last one's
 /// end.
 fn fk_jacobian_threads(
     model: &Model<f64>,
     qs: &[f64],
     (k0, count, threads): (usize, usize, usize),
-    out: &mut Vec<f64>,
 ) -> f64 {
     let n = model.dof();
-    let stride = 16 + 6 * n;
     let n_states = qs.len() / n;
-    out.resize(count * stride, 0.0);
     let per = count.div_ceil(threads);
-    // one thread per chunk: fewer than `threads` when `count` is small
-    let barrier = Barrier::new(count.div_ceil(per));
+    let lwa = Reference::LocalWorldAligned;
+    // one thread per share: fewer than `threads` when `count` is small
+    let shares: Vec<(usize, usize)> = (0..count)
+        .step_by(per)
+        .map(|first| (first, per.min(count - first)))
+        .collect();
+    let barrier = Barrier::new(shares.len());
     let spans: Vec<(Instant, Instant)> = std::thread::scope(|scope| {
-        let handles: Vec<_> = out
-            .chunks_mut(per * stride)
-            .enumerate()
-            .map(|(t, chunk)| {
+        let handles: Vec<_> = shares
+            .iter()
+            .map(|&(first, len)| {
                 let barrier = &barrier;
                 scope.spawn(move || {
                     let mut ws = Workspace::new(model);
-                    let first = k0 + t * per;
-                    let q = |k: usize| st(qs, n, (first + k) % n_states);
-                    for (k, row) in chunk.chunks_exact_mut(stride).take(16).enumerate() {
-                        fk_jacobian_row(model, &mut ws, q(k), row);
-                    }
+                    let q: Vec<f64> = (0..len)
+                        .flat_map(|k| st(qs, n, (k0 + first + k) % n_states).iter().copied())
+                        .collect();
+                    let (mut poses, mut jacobians) = (vec![0.0; 16 * len], vec![0.0; 6 * n * len]);
+                    let mut run = |q: &[f64]| {
+                        fk_jacobian_batch::frame_poses_and_jacobians(
+                            model,
+                            &mut ws,
+                            q,
+                            model.tip(),
+                            lwa,
+                            &mut poses,
+                            &mut jacobians,
+                        )
+                        .expect("fk_jacobian batch");
+                    };
+                    run(&q);
                     barrier.wait();
                     let t0 = Instant::now();
-                    for (k, row) in chunk.chunks_exact_mut(stride).enumerate() {
-                        fk_jacobian_row(model, &mut ws, black_box(q(k)), row);
-                    }
-                    (t0, Instant::now())
+                    run(black_box(&q));
+                    let t1 = Instant::now();
+                    black_box((&poses, &jacobians));
+                    (t0, t1)
                 })
             })
             .collect();
@@ -140,7 +142,6 @@ fn fk_jacobian_threads(
             .map(|h| h.join().expect("a timing thread"))
             .collect()
     });
-    black_box(&out);
     let start = spans.iter().map(|s| s.0).min().expect("a thread");
     let end = spans.iter().map(|s| s.1).max().expect("a thread");
     (end - start).as_secs_f64() * 1e6 / count as f64
@@ -202,7 +203,6 @@ fn main() {
     }
     let lwa = Reference::LocalWorldAligned;
     let cpus = std::thread::available_parallelism().map_or(1, |c| c.get());
-    let mut fused_out: Vec<f64> = Vec::new();
 
     if n_check > 0 {
         for k in 0..n_check.min(n_states) {
@@ -239,7 +239,7 @@ fn main() {
     // each algorithm by name, as in timings.cpp: the mean µs per call over `count` states
     // from `k0` (one loop instantiated per algorithm: no indirect call); None if unknown
     let mut dispatch = |name: &str, k0: usize, count: usize| -> Option<f64> {
-        let (ws, model, ns, fused_out) = (&mut ws, &model, n_states, &mut fused_out);
+        let (ws, model, ns) = (&mut ws, &model, n_states);
         let (qs, vs, as_) = (&qs, &vs, &as_);
         let q = |k| black_box(st(qs, n, k));
         let v = |k| black_box(st(vs, n, k));
@@ -278,8 +278,8 @@ fn main() {
             "coriolis" => time_burst(ns, k0, count, |k| {
                 black_box(coriolis::coriolis_matrix(model, ws, q(k), v(k)).ok());
             }),
-            "fk_jacobian" => fk_jacobian_threads(model, qs, (k0, count, 1), fused_out),
-            "fk_jacobian_all" => fk_jacobian_threads(model, qs, (k0, count, cpus), fused_out),
+            "fk_jacobian" => fk_jacobian_threads(model, qs, (k0, count, 1)),
+            "fk_jacobian_all" => fk_jacobian_threads(model, qs, (k0, count, cpus)),
             _ => return None,
         })
     };

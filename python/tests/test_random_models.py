@@ -456,6 +456,14 @@ def test_random_model_identities(spec: ru.RandomRobot, seed: int) -> None:
               v, FD_RTOL)
         dJ = richardson(lambda e: robot.jacobian(Q + e * QD, reference=r), 1e-3)
         check(f"jacobian_dot({r}) = dJ/dt", robot.jacobian_dot(Q, QD, reference=r), dJ, FD_RTOL)
+        # the fused batch (four states at a time where it can) is bit for bit the two calls,
+        # for every frame; 101 states: full groups and a remainder
+        Qf = np.concatenate([Q, Q[:1]])
+        for frame in robot.frame_names:
+            pose, jac = robot.fk_jacobian(Qf, frame=frame, reference=r)
+            np.testing.assert_array_equal(pose, robot.fk(Qf, frame=frame), err_msg=f"fk_jacobian pose {frame} {r}")
+            np.testing.assert_array_equal(jac, robot.jacobian(Qf, frame=frame, reference=r),
+                                          err_msg=f"fk_jacobian Jacobian {frame} {r}")
 
 
 # --- singular models ----------------------------------------------------------------------

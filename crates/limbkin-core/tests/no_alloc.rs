@@ -10,9 +10,10 @@ use limbkin_core::algo::coriolis::{coriolis_matrix, lagrange_torques};
 use limbkin_core::algo::crba::crba;
 use limbkin_core::algo::energy::{kinetic_energy, kinetic_energy_per_body, potential_energy};
 use limbkin_core::algo::external::ExternalWrench;
+use limbkin_core::algo::fk_jacobian_batch::frame_poses_and_jacobians;
 use limbkin_core::algo::jacobian::{
-    analytic_jacobian, frame_jacobian, frame_jacobian_time_variation, frame_velocity,
-    joint_jacobians,
+    analytic_jacobian, frame_jacobian, frame_jacobian_row_major, frame_jacobian_time_variation,
+    frame_velocity, joint_jacobians,
 };
 use limbkin_core::algo::kinematics::{
     forward_kinematics, forward_kinematics_all_frames, frame_placement, update_frame_placements,
@@ -177,6 +178,12 @@ fn every_algorithm_allocates_nothing<S: Storage>(model: &Model<f64, S>) {
         vec![0.0; 7 * (STEPS + 1)],
         vec![0.0; 7 * (STEPS + 1)],
     );
+    // nine states: two groups of four for the batch kernel and one state by itself
+    let qs: Vec<f64> = (0..9)
+        .flat_map(|k| q.iter().map(move |x| x * (1.0 - 0.1 * k as f64)))
+        .collect();
+    let (mut batch_poses, mut batch_jacs, mut rows) =
+        (vec![0.0; 16 * 9], vec![0.0; 42 * 9], [0.0; 42]);
     let count = allocations_in(|| {
         for _ in 0..10 {
             forward_kinematics(&model, &mut ws, &q).unwrap();
@@ -193,6 +200,17 @@ fn every_algorithm_allocates_nothing<S: Storage>(model: &Model<f64, S>) {
                 frame_jacobian(&model, &mut ws, &q, frame, r).unwrap();
                 frame_jacobian_time_variation(&model, &mut ws, &q, &qd, model.tip(), r).unwrap();
                 frame_velocity(&model, &mut ws, &q, &qd, frame, r).unwrap();
+                frame_jacobian_row_major(&model, &mut ws, &q, model.tip(), r, &mut rows).unwrap();
+                frame_poses_and_jacobians(
+                    &model,
+                    &mut ws,
+                    &qs,
+                    model.tip(),
+                    r,
+                    &mut batch_poses,
+                    &mut batch_jacs,
+                )
+                .unwrap();
             }
             analytic_jacobian(&model, &mut ws, &q, model.tip()).unwrap();
             let f = [ExternalWrench::new(

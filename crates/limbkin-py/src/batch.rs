@@ -259,9 +259,16 @@ where
     }
 }
 
-/// [`run`] for an algorithm with two outputs per row (e.g. a pose and a Jacobian): `f`
-/// gets the row's slice of each; the same threading, workspaces, interruption and
-/// bit-identical rows.
+/// Rows per block of [`run2`]: a kernel that runs several states at once gets them
+/// together, and a Ctrl-C is seen between blocks (256 rows: well under a millisecond).
+const BLOCK_ROWS: usize = 256;
+
+/// [`run`] for an algorithm with two outputs per row (a pose and a Jacobian) whose kernel
+/// takes several rows at once: `f(model, ws, first, a, b)` fills the rows `first..` that
+/// the blocks `a` (rows of `stride_a`) and `b` (rows of `stride_b`) hold, up to
+/// [`BLOCK_ROWS`] at a time. The same threading, workspaces and interruption as [`run`];
+/// the kernel must give each row the bits of a single call (it does:
+/// `limbkin_core::algo::fk_jacobian_batch`, tested bit for bit).
 #[allow(clippy::too_many_arguments)]
 pub fn run2<F>(
     py: Python<'_>,
@@ -291,12 +298,12 @@ where
                   first: usize,
                   a: &mut [f64],
                   b: &mut [f64]| {
-        a.chunks_exact_mut(stride_a)
-            .zip(b.chunks_exact_mut(stride_b))
+        a.chunks_mut(stride_a * BLOCK_ROWS)
+            .zip(b.chunks_mut(stride_b * BLOCK_ROWS))
             .enumerate()
             .try_for_each(|(k, (ra, rb))| {
                 check(cancel)?;
-                f(model, ws, first + k, ra, rb)
+                f(model, ws, first + k * BLOCK_ROWS, ra, rb)
             })
     };
     if rows == 1 {

@@ -468,13 +468,7 @@ pub(crate) fn write_row_major(col_major: &[f64], rows: usize, cols: usize, out: 
 
 /// A pose as a 4×4 homogeneous matrix, row-major.
 pub(crate) fn write_pose(m: &SE3<f64>, out: &mut [f64]) {
-    for r in 0..3 {
-        for c in 0..3 {
-            out[4 * r + c] = m.rotation[(r, c)];
-        }
-        out[4 * r + 3] = m.translation[r];
-    }
-    out[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+    m.write_row_major(out);
 }
 
 /// What a method with an array per state returns.

@@ -1,11 +1,12 @@
 //! `Robot.fk_jacobian`: the pose and the Jacobian of a frame from one kinematics pass
-//! (the Jacobian needs the frame's pose anyway), for batches that want both.
+//! (the Jacobian needs the frame's pose anyway), for batches that want both; a batch runs
+//! four states at a time (`limbkin_core::algo::fk_jacobian_batch`).
 
 use crate::batch::run2;
 use crate::convert::{batched_shape, uninit_output, vectors};
-use crate::declare::{write_pose, Array, ParseOption};
+use crate::declare::{Array, ParseOption};
 use crate::robot::Robot;
-use limbkin_core::algo::jacobian::frame_jacobian_row_major;
+use limbkin_core::algo::fk_jacobian_batch::frame_poses_and_jacobians;
 use limbkin_core::FrameId;
 use numpy::PyArrayMethods;
 use pyo3::prelude::*;
@@ -41,13 +42,9 @@ impl Robot {
                 q.rows(),
                 (p.as_slice_mut()?, 16),
                 (j.as_slice_mut()?, 6 * dof),
-                |model, ws, i, pose, jac| {
-                    let q = &qs[i * dof..(i + 1) * dof];
-                    write_pose(
-                        frame_jacobian_row_major(model, ws, q, frame, reference, jac)?,
-                        pose,
-                    );
-                    Ok(())
+                |model, ws, first, poses, jacs| {
+                    let q = &qs[first * dof..(first + poses.len() / 16) * dof];
+                    frame_poses_and_jacobians(model, ws, q, frame, reference, poses, jacs)
                 },
             )?;
         }

@@ -7,6 +7,7 @@ pub mod crba;
 pub(crate) mod dh_steps;
 pub mod energy;
 pub mod external;
+pub mod fk_jacobian_batch;
 pub mod jacobian;
 pub mod kinematics;
 pub mod passive;

@@ -4,6 +4,7 @@
 
 pub mod force;
 pub mod inertia;
+pub(crate) mod lanes;
 pub mod mat3;
 pub mod motion;
 pub mod rotation;

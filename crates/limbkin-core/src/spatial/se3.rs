@@ -95,6 +95,29 @@ impl<T: Real> SE3<T> {
         h
     }
 
+    /// The 4×4 homogeneous matrix `[[R, p], [0, 1]]` written row-major (C order, numpy's
+    /// layout) into `out[..16]`.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// let m = limbkin_core::SE3::from_translation(Vector3::new(1.0, 2.0, 3.0));
+    /// let mut h = [0.0; 16];
+    /// m.write_row_major(&mut h);
+    /// assert_eq!(h, [1.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 2.0, 0.0, 0.0, 1.0, 3.0, 0.0, 0.0, 0.0, 1.0]);
+    /// ```
+    #[inline(always)]
+    pub fn write_row_major(&self, out: &mut [T]) {
+        let out = &mut out[..16];
+        for r in 0..3 {
+            for c in 0..3 {
+                out[4 * r + c] = self.rotation[(r, c)];
+            }
+            out[4 * r + 3] = self.translation[r];
+        }
+        out[12..16].copy_from_slice(&[T::zero(), T::zero(), T::zero(), T::one()]);
+    }
+
     /// Composition `aMc = aMb * bMc`.
     #[inline]
     pub fn compose(&self, other: &Self) -> Self {

@@ -75,6 +75,13 @@ pub fn sin_cos_lanes(x: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
     sin_cos_wide(x)
 }
 
+/// [`sin_cos_lanes`] for the `L` states of a batch group
+/// ([`fk_jacobian_batch`](crate::algo::fk_jacobian_batch)): the same bits per angle.
+#[inline(always)]
+pub(crate) fn sin_cos_group<const L: usize>(x: &[f64; L]) -> ([f64; L], [f64; L]) {
+    sin_cos_wide(x)
+}
+
 /// [`sin_cos_lanes`] for any number of lanes `L` (the same operations lane by lane, so the
 /// same bits whatever `L` and whatever registers the compiler puts the lanes in).
 #[inline(always)]
