@@ -16,7 +16,7 @@
 //! machine (a shared VM's speed drifts by 2× over tenths of a second).
 //!
 //! Two more names serve `benches/compare.py`'s batched FK + Jacobian: `fk_jacobian`, the
-//! kernel of the Python module's fused batch (`fk_jacobian_batch::frame_poses_and_jacobians`:
+//! kernel of the Python module's fused batch (`kinematics_batch::frame_poses_and_jacobians`:
 //! the tip poses row-major 4 × 4 and the LOCAL_WORLD_ALIGNED Jacobians row-major, into one
 //! array each, four states at a time, as the module writes its outputs) on one thread, and
 //! `fk_jacobian_all`, the same on every CPU (`std::thread::available_parallelism` threads,
@@ -31,7 +31,7 @@ use std::sync::Barrier;
 use std::time::Instant;
 
 use limbkin_core::algo::{
-    aba, cholesky, coriolis, crba, fk_jacobian_batch, jacobian, kinematics, rnea,
+    aba, cholesky, coriolis, crba, jacobian, kinematics, kinematics_batch, rnea,
 };
 use limbkin_core::parse::urdf::UrdfOptions;
 use limbkin_core::{Model, Reference, Workspace};
@@ -83,7 +83,7 @@ fn time_burst(n_states: usize, k0: usize, count: usize, mut run: impl FnMut(usiz
 }
 
 /// µs per state of the Python module's fused `fk_jacobian` batch kernel
-/// ([`fk_jacobian_batch::frame_poses_and_jacobians`]: the tip pose row-major 4 × 4 and the
+/// ([`kinematics_batch::frame_poses_and_jacobians`]: the tip pose row-major 4 × 4 and the
 /// LOCAL_WORLD_ALIGNED Jacobian row-major, into one array each, as the module writes them)
 /// over `count` states from `k0` on `threads` threads, each with its own workspace, its
 /// share of the states (copied one after the other, as a numpy batch holds them) and its own
@@ -116,7 +116,7 @@ fn fk_jacobian_threads(
                         .collect();
                     let (mut poses, mut jacobians) = (vec![0.0; 16 * len], vec![0.0; 6 * n * len]);
                     let mut run = |q: &[f64]| {
-                        fk_jacobian_batch::frame_poses_and_jacobians(
+                        kinematics_batch::frame_poses_and_jacobians(
                             model,
                             &mut ws,
                             q,

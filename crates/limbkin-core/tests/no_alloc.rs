@@ -10,7 +10,6 @@ use limbkin_core::algo::coriolis::{coriolis_matrix, lagrange_torques};
 use limbkin_core::algo::crba::crba;
 use limbkin_core::algo::energy::{kinetic_energy, kinetic_energy_per_body, potential_energy};
 use limbkin_core::algo::external::ExternalWrench;
-use limbkin_core::algo::fk_jacobian_batch::frame_poses_and_jacobians;
 use limbkin_core::algo::jacobian::{
     analytic_jacobian, frame_jacobian, frame_jacobian_row_major, frame_jacobian_time_variation,
     frame_velocity, joint_jacobians,
@@ -18,6 +17,7 @@ use limbkin_core::algo::jacobian::{
 use limbkin_core::algo::kinematics::{
     forward_kinematics, forward_kinematics_all_frames, frame_placement, update_frame_placements,
 };
+use limbkin_core::algo::kinematics_batch::frame_poses_and_jacobians;
 use limbkin_core::algo::passive::passive_torques;
 use limbkin_core::algo::rnea::{
     gravity_torques, joint_reaction_wrenches, nonlinear_effects, rnea, static_torques,

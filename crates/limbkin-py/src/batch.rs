@@ -6,6 +6,7 @@ use crate::progress::Progress;
 use limbkin_core::{Error, Model, Workspace};
 use pyo3::prelude::*;
 use rayon::prelude::*;
+use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::Duration;
@@ -139,7 +140,7 @@ fn thread_pool() -> Option<Arc<rayon::ThreadPool>> {
 }
 
 /// Fills `out` (rows of `stride` values) with `f(model, ws, row, out_row)` for `rows` rows;
-/// from [`INTERRUPTIBLE_FROM`] rows, interruptible by Ctrl-C.
+/// from [`INTERRUPTIBLE_FROM`] rows, interruptible by Ctrl-C. [`run_blocks`], a row at a time.
 pub fn run<F>(
     py: Python<'_>,
     model: &Model<f64>,
@@ -152,50 +153,77 @@ pub fn run<F>(
 where
     F: Fn(&Model<f64>, &mut Workspace<f64>, usize, &mut [f64]) -> limbkin_core::Result<()> + Sync,
 {
-    debug_assert_eq!(out.len(), rows * stride);
-    if rows <= 1 {
-        return pool
-            .with(model, |ws| {
-                (0..rows).try_for_each(|i| f(model, ws, i, &mut out[i * stride..(i + 1) * stride]))
+    run_blocks(
+        py,
+        model,
+        pool,
+        rows,
+        out,
+        stride,
+        |model, ws, mut range, block| {
+            let first = range.start;
+            range.try_for_each(|i| {
+                let k = i - first;
+                f(model, ws, i, &mut block[k * stride..(k + 1) * stride])
             })
+        },
+    )
+}
+
+/// Fills `out` (rows of `stride` values) block by block: `f(model, ws, rows, block)`
+/// writes the rows `rows` into `block` (up to [`BLOCK_ROWS`] of them: a kernel
+/// that runs several states at once gets them together, and a Ctrl-C is seen between
+/// blocks). GIL released; rayon above [`PARALLEL_THRESHOLD`] rows, a few tasks per thread,
+/// each with one workspace; interruptible from [`INTERRUPTIBLE_FROM`] rows. `f` must give
+/// each row the bits of a single call.
+pub fn run_blocks<F>(
+    py: Python<'_>,
+    model: &Model<f64>,
+    pool: &WorkspacePool,
+    rows: usize,
+    out: &mut [f64],
+    stride: usize,
+    f: F,
+) -> PyResult<()>
+where
+    F: Fn(&Model<f64>, &mut Workspace<f64>, Range<usize>, &mut [f64]) -> limbkin_core::Result<()>
+        + Sync,
+{
+    debug_assert_eq!(out.len(), rows * stride);
+    if rows <= 1 || stride == 0 {
+        // one row, or rows of nothing to write (their checks still run, as single calls')
+        return pool
+            .with(model, |ws| f(model, ws, 0..rows, out))
             .map_err(to_py_err);
     }
-    let mut work = |cancel: &AtomicBool| {
-        let parallel = if rows < PARALLEL_THRESHOLD || stride == 0 {
-            None
-        } else {
-            thread_pool()
-        };
-        let row = |ws: &mut Workspace<f64>, i: usize, out_row: &mut [f64]| {
-            check(cancel)?;
-            f(model, ws, i, out_row)
-        };
-        if let Some(threads) = parallel {
-            // a few tasks per thread (load balance on a shared machine), each with one
-            // workspace for all its rows
-            let tasks = threads.current_num_threads() * TASKS_PER_THREAD;
-            let rows_per_task = rows.div_ceil(tasks).max(MIN_ROWS_PER_TASK);
-            threads.install(|| {
-                out.par_chunks_mut(stride * rows_per_task)
-                    .enumerate()
-                    .try_for_each(|(task, chunk)| {
-                        let first = task * rows_per_task;
-                        crate::scratch::with_workspace(model, |ws| {
-                            chunk
-                                .chunks_exact_mut(stride)
-                                .enumerate()
-                                .try_for_each(|(k, out_row)| row(ws, first + k, out_row))
-                        })
-                    })
+    let serial = |cancel: &AtomicBool, ws: &mut Workspace<f64>, first: usize, part: &mut [f64]| {
+        part.chunks_mut(stride * BLOCK_ROWS)
+            .enumerate()
+            .try_for_each(|(k, block)| {
+                check(cancel)?;
+                let start = first + k * BLOCK_ROWS;
+                f(model, ws, start..start + block.len() / stride, block)
             })
-        } else {
-            pool.with(model, |ws| {
-                out.chunks_mut(stride.max(1))
-                    .enumerate()
-                    .try_for_each(|(i, out_row)| row(ws, i, out_row))
-            })
-        }
     };
+    let mut work =
+        |cancel: &AtomicBool| match (rows >= PARALLEL_THRESHOLD).then(thread_pool).flatten() {
+            Some(threads) => {
+                // a few tasks per thread (load balance on a shared machine), each with one
+                // workspace for all its rows
+                let tasks = threads.current_num_threads() * TASKS_PER_THREAD;
+                let per_task = rows.div_ceil(tasks).max(MIN_ROWS_PER_TASK);
+                threads.install(|| {
+                    out.par_chunks_mut(stride * per_task)
+                        .enumerate()
+                        .try_for_each(|(task, part)| {
+                            crate::scratch::with_workspace(model, |ws| {
+                                serial(cancel, ws, task * per_task, part)
+                            })
+                        })
+                })
+            }
+            None => pool.with(model, |ws| serial(cancel, ws, 0, out)),
+        };
     if rows >= INTERRUPTIBLE_FROM {
         interruptible(py, work)
     } else {
@@ -268,7 +296,7 @@ const BLOCK_ROWS: usize = 256;
 /// the blocks `a` (rows of `stride_a`) and `b` (rows of `stride_b`) hold, up to
 /// [`BLOCK_ROWS`] at a time. The same threading, workspaces and interruption as [`run`];
 /// the kernel must give each row the bits of a single call (it does:
-/// `limbkin_core::algo::fk_jacobian_batch`, tested bit for bit).
+/// `limbkin_core::algo::kinematics_batch`, tested bit for bit).
 #[allow(clippy::too_many_arguments)]
 pub fn run2<F>(
     py: Python<'_>,

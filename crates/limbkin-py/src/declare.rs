@@ -48,6 +48,11 @@
 //! - the call returns `limbkin_core::Result<V>`, `V:` [`RowValue`] (vectors, matrices,
 //!   Jacobians, poses, numbers); `|model, ws, out|` gives it the row (`&mut [f64]`) to
 //!   write itself, and it returns `()`.
+//! - optionally, after the call, `, rows |model, ws, out| call`: a kernel that computes
+//!   several states at once (a batch without wrenches goes there, up to 256 rows at a
+//!   time): each input is then the states one after the other, `out` their output rows
+//!   (every entry to be written), and the call returns `limbkin_core::Result<()>`. Each row
+//!   must have the bits of the single call (`test_api.py` checks every batched method).
 //!
 //! How it expands: a `macro_rules!` reading the declarations one at a time (each step
 //! appends a finished function and table entry), so that all of them land in one
@@ -56,7 +61,7 @@
 //! call see those and nothing else of the expansion. A malformed declaration is a
 //! `compile_error!` saying what was expected.
 
-use crate::batch::run;
+use crate::batch::run_blocks;
 use crate::convert::{
     batched_shape, check_finite, output, overlaps, plain_output, plain_vector, uninit_output,
     vectors, vectors_like, writable,
@@ -88,12 +93,13 @@ macro_rules! batched_methods {
     (@next $methods:tt $table:tt
         $(#[doc = $doc:literal])*
         fn $name:ident($q:ident $(, $x:ident)* $(; $($options:tt)*)?) -> [$($dim:tt)*]
-            = |$m:pat_param, $ws:pat_param $(, $out:ident)?| $call:expr;
+            = |$m:pat_param, $ws:pat_param $(, $out:ident)?| $call:expr
+            $(, rows |$bm:pat_param, $bws:pat_param, $bout:ident| $bcall:expr)?;
         $($rest:tt)*
     ) => {
         $crate::declare::batched_methods!(@options
             [[$($doc)*] $name [$q $(, $x)*] [out] [$($dim)*] [Array array]
-             [$m, $ws $(, $out)?] [$call]]
+             [$m, $ws $(, $out)?] [$call] [$([$bm, $bws, $bout] $bcall)?]]
             [] [] [$($($options)*)?] $methods $table [$($rest)*]
         );
     };
@@ -107,7 +113,7 @@ macro_rules! batched_methods {
     ) => {
         $crate::declare::batched_methods!(@options
             [[$($doc)*] $name [$q $(, $x)*] [] [] [FloatOrArray float_or_array]
-             [$m, $ws $(, $out)?] [$call]]
+             [$m, $ws $(, $out)?] [$call] []]
             [] [] [$($($options)*)?] $methods $table [$($rest)*]
         );
     };
@@ -156,7 +162,7 @@ macro_rules! batched_methods {
     // ---- one method, every part known: append its function and its table entry
     (@method [$($doc:literal)*] $name:ident [$q:ident $(, $x:ident)*] [$($outp:ident)?]
         [$($dim:tt)*] [$ret:ident $finish:ident] [$m:pat_param, $ws:pat_param $(, $out:ident)?]
-        [$call:expr] [$($fx:ident $fref:ident)?]
+        [$call:expr] [$($rows:tt)*] [$($fx:ident $fref:ident)?]
         [$(($opt:ident: $pyty:ty = $default:tt => $ty:ty))*]
         [$($methods:tt)*] [$($table:tt)*] [$($rest:tt)*]
     ) => {
@@ -201,6 +207,7 @@ macro_rules! batched_methods {
                             $crate::declare::RowValue::write($call?, out_row);
                             Ok(())
                         },
+                        $crate::declare::batched_methods!(@rows [$q $(, $x)*] $($rows)*),
                     )?;
                     $crate::declare::$finish(result)
                 }
@@ -233,6 +240,17 @@ macro_rules! batched_methods {
     };
     (@wrenches $robot:ident) => { None };
     (@wrenches $robot:ident, $fx:ident, $fref:ident) => { $robot.wrenches($fx, $fref)? };
+    (@rows [$q:ident $(, $x:ident)*]) => { None };
+    (@rows [$q:ident $(, $x:ident)*] [$bm:pat_param, $bws:pat_param, $bout:ident] $bcall:expr) => {
+        Some(&|$bm: &::limbkin_core::Model<f64>,
+               $bws: &mut ::limbkin_core::Workspace<f64>,
+               rows: &$crate::declare::Rows<'_, _>,
+               $bout: &mut [f64]| {
+            let $q = rows.q;
+            let [$($x),*] = rows.extras;
+            $bcall
+        })
+    };
     (@or_none) => { None };
     (@or_none $e:ident) => { $e };
     (@present) => { false };
@@ -498,9 +516,25 @@ pub(crate) struct Row<'a, const N: usize> {
     pub f_ext: &'a [ExternalWrench<f64>],
 }
 
+/// Consecutive states of a batch for a rows kernel: `q` and each input of `q`'s shape, the
+/// states one after the other (`dof` numbers each).
+pub(crate) struct Rows<'a, const N: usize> {
+    pub q: &'a [f64],
+    pub extras: [&'a [f64]; N],
+}
+
+/// A kernel that computes several states at once (a declaration's `rows` clause): fills
+/// the output rows of the [`Rows`] it is given, each with the bits of the single call.
+pub(crate) type RowsKernel<'k, const N: usize> = dyn Fn(&Model<f64>, &mut Workspace<f64>, &Rows<'_, N>, &mut [f64]) -> limbkin_core::Result<()>
+    + Sync
+    + 'k;
+
 impl Robot {
     /// Runs `f` on each row of `q` (and of the `extras`, which must have `q`'s shape) into an
-    /// output of per-row shape `item`; `f_ext` rows go with the state rows.
+    /// output of per-row shape `item`; `f_ext` rows go with the state rows. A batch without
+    /// wrenches goes to `rows` instead, when the declaration has one, a block of rows at a
+    /// time.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn per_row<'py, const N: usize, F>(
         &self,
         py: Python<'py>,
@@ -510,6 +544,7 @@ impl Robot {
         item: &[usize],
         out: Option<&Bound<'py, PyAny>>,
         f: F,
+        rows: Option<&RowsKernel<'_, N>>,
     ) -> PyResult<Array<'py>>
     where
         F: Fn(
@@ -545,21 +580,35 @@ impl Robot {
             let stride: usize = item.iter().product();
             let qs = q.data();
             let xs: Vec<&[f64]> = extras.iter().map(|e| e.data()).collect();
-            run(
+            // the rows kernel serves calls without wrenches
+            let rows = rows.filter(|_| per_row_wrenches == 0);
+            run_blocks(
                 py,
                 &self.model,
                 &self.pool,
                 q.rows(),
                 data,
                 stride,
-                |model, ws, i, out_row| {
-                    let state = i * dof..(i + 1) * dof;
-                    let row = Row {
-                        q: &qs[state.clone()],
-                        extras: std::array::from_fn(|k| &xs[k][state.clone()]),
-                        f_ext: &wrenches[i * per_row_wrenches..(i + 1) * per_row_wrenches],
-                    };
-                    f(model, ws, &row, out_row)
+                |model, ws, mut range, block| {
+                    let first = range.start;
+                    if let Some(kernel) = rows {
+                        let states = first * dof..range.end * dof;
+                        let rows = Rows {
+                            q: &qs[states.clone()],
+                            extras: std::array::from_fn(|k| &xs[k][states.clone()]),
+                        };
+                        return kernel(model, ws, &rows, block);
+                    }
+                    range.try_for_each(|i| {
+                        let state = i * dof..(i + 1) * dof;
+                        let row = Row {
+                            q: &qs[state.clone()],
+                            extras: std::array::from_fn(|k| &xs[k][state.clone()]),
+                            f_ext: &wrenches[i * per_row_wrenches..(i + 1) * per_row_wrenches],
+                        };
+                        let k = i - first;
+                        f(model, ws, &row, &mut block[k * stride..(k + 1) * stride])
+                    })
                 },
             )?;
         }

@@ -1,12 +1,12 @@
 //! `Robot.fk_jacobian`: the pose and the Jacobian of a frame from one kinematics pass
 //! (the Jacobian needs the frame's pose anyway), for batches that want both; a batch runs
-//! four states at a time (`limbkin_core::algo::fk_jacobian_batch`).
+//! four states at a time (`limbkin_core::algo::kinematics_batch`).
 
 use crate::batch::run2;
 use crate::convert::{batched_shape, uninit_output, vectors};
 use crate::declare::{Array, ParseOption};
 use crate::robot::Robot;
-use limbkin_core::algo::fk_jacobian_batch::frame_poses_and_jacobians;
+use limbkin_core::algo::kinematics_batch::frame_poses_and_jacobians;
 use limbkin_core::FrameId;
 use numpy::PyArrayMethods;
 use pyo3::prelude::*;

@@ -1,5 +1,5 @@
 //! Four `f64` lanes in registers, for kernels that run four states of a batch at once
-//! ([`fk_jacobian_batch`](crate::algo::fk_jacobian_batch)): each number of a scalar
+//! ([`kinematics_batch`](crate::algo::kinematics_batch)): each number of a scalar
 //! algorithm becomes one [`Lanes4`], each operation one instruction on all four states.
 //!
 //! Written with explicit intrinsics: given `[f64; 4]` arrays carried from one joint to the

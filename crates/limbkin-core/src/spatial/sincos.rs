@@ -76,7 +76,7 @@ pub fn sin_cos_lanes(x: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
 }
 
 /// [`sin_cos_lanes`] for the `L` states of a batch group
-/// ([`fk_jacobian_batch`](crate::algo::fk_jacobian_batch)): the same bits per angle.
+/// ([`kinematics_batch`](crate::algo::kinematics_batch)): the same bits per angle.
 #[inline(always)]
 pub(crate) fn sin_cos_group<const L: usize>(x: &[f64; L]) -> ([f64; L], [f64; L]) {
     sin_cos_wide(x)

@@ -37,6 +37,7 @@ use crate::storage::Storage;
 use crate::workspace::Workspace;
 
 use super::jacobian::frame_jacobian_row_major;
+use super::kinematics::frame_placement;
 
 /// States per group: one AVX2 register of `f64` per number of the scalar code.
 pub const GROUP: usize = 4;
@@ -93,7 +94,7 @@ fn turn_pair<W: Lanes4>(class: RightAngle, (c, s): (f64, f64), (x, y): (W, W)) -
 /// # Example: three states of the lecture's planar 2R arm, `l1 = l2 = 1`
 /// ```
 /// use limbkin_core::{DhConvention, DhJoint, Model, Workspace, Reference};
-/// use limbkin_core::algo::fk_jacobian_batch::frame_poses_and_jacobians;
+/// use limbkin_core::algo::kinematics_batch::frame_poses_and_jacobians;
 /// let rows = [DhJoint::revolute(1.0, 0.0, 0.0, 0.0), DhJoint::revolute(1.0, 0.0, 0.0, 0.0)];
 /// let model: Model<f64> = Model::from_dh(&rows, DhConvention::Standard, None, None).unwrap();
 /// let mut ws = Workspace::new(&model);
@@ -118,29 +119,123 @@ pub fn frame_poses_and_jacobians<S: Storage>(
     poses: &mut [f64],
     jacobians: &mut [f64],
 ) -> Result<()> {
+    batch(
+        model,
+        ws,
+        qs,
+        frame,
+        reference,
+        Some(poses),
+        Some(jacobians),
+    )
+}
+
+/// The poses of `frame` (row-major 4 × 4, 16 numbers a state) at the states `qs` (one after
+/// the other, `dof` numbers each) into `poses`: state `s`'s is exactly
+/// [`frame_placement`]'s on `qs[s · dof..]`, [`GROUP`] states at a time on a model with DH
+/// frames. Errors as [`frame_poses_and_jacobians`].
+///
+/// # Example: the lecture's planar 2R arm, `l1 = l2 = 1`
+/// ```
+/// use limbkin_core::{DhConvention, DhJoint, Model, Workspace};
+/// use limbkin_core::algo::kinematics_batch::frame_placements;
+/// let rows = [DhJoint::revolute(1.0, 0.0, 0.0, 0.0), DhJoint::revolute(1.0, 0.0, 0.0, 0.0)];
+/// let model: Model<f64> = Model::from_dh(&rows, DhConvention::Standard, None, None).unwrap();
+/// let mut ws = Workspace::new(&model);
+/// let mut poses = [0.0; 80];
+/// frame_placements(&model, &mut ws, &[0.0; 10], model.tip(), &mut poses).unwrap();
+/// // five states at q = 0: the tip at x = l1 + l2 = 2 in each
+/// assert!(poses.chunks(16).all(|p| p[3] == 2.0 && p[0] == 1.0 && p[15] == 1.0));
+/// ```
+pub fn frame_placements<S: Storage>(
+    model: &Model<f64, S>,
+    ws: &mut Workspace<f64, S>,
+    qs: &[f64],
+    frame: FrameId,
+    poses: &mut [f64],
+) -> Result<()> {
+    batch(
+        model,
+        ws,
+        qs,
+        frame,
+        Reference::LocalWorldAligned,
+        Some(poses),
+        None,
+    )
+}
+
+/// The Jacobians of `frame` in `reference` (row-major 6 × dof, `6 · dof` numbers a state)
+/// at the states `qs` into `jacobians`: state `s`'s exactly [`frame_jacobian_row_major`]'s,
+/// [`GROUP`] states at a time where the module documentation says. Errors as
+/// [`frame_poses_and_jacobians`].
+///
+/// # Example: the lecture's planar 2R arm, `l1 = l2 = 1`, at `q = (0, 0)` and `(0, π/2)`
+/// ```
+/// use limbkin_core::{DhConvention, DhJoint, Model, Workspace, Reference};
+/// use limbkin_core::algo::kinematics_batch::frame_jacobians_row_major;
+/// let rows = [DhJoint::revolute(1.0, 0.0, 0.0, 0.0), DhJoint::revolute(1.0, 0.0, 0.0, 0.0)];
+/// let model: Model<f64> = Model::from_dh(&rows, DhConvention::Standard, None, None).unwrap();
+/// let mut ws = Workspace::new(&model);
+/// let mut j = [0.0; 24];
+/// let qs = [0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2];
+/// frame_jacobians_row_major(&model, &mut ws, &qs, model.tip(), Reference::LocalWorldAligned,
+///     &mut j).unwrap();
+/// // vx = (−l1 s1 − l2 s12, −l2 s12): 0 at q = 0, −1 at (0, π/2)
+/// assert_eq!((j[0], j[1]), (0.0, 0.0));
+/// assert!((j[12] + 1.0).abs() < 1e-15 && (j[13] + 1.0).abs() < 1e-15);
+/// ```
+pub fn frame_jacobians_row_major<S: Storage>(
+    model: &Model<f64, S>,
+    ws: &mut Workspace<f64, S>,
+    qs: &[f64],
+    frame: FrameId,
+    reference: Reference,
+    jacobians: &mut [f64],
+) -> Result<()> {
+    batch(model, ws, qs, frame, reference, None, Some(jacobians))
+}
+
+/// The three batch functions: the outputs asked for (`None`: not wanted).
+fn batch<S: Storage>(
+    model: &Model<f64, S>,
+    ws: &mut Workspace<f64, S>,
+    qs: &[f64],
+    frame: FrameId,
+    reference: Reference,
+    mut poses: Option<&mut [f64]>,
+    mut jacobians: Option<&mut [f64]>,
+) -> Result<()> {
     let f = model.frame(frame)?;
     check_workspace(model, ws)?;
     let n = model.dof();
-    // the states `qs` holds (a model without joints: as many as `poses` has room for)
-    let states = qs.len().checked_div(n).unwrap_or(poses.len() / 16);
+    let len = |o: &Option<&mut [f64]>| o.as_ref().map(|o| o.len());
+    // the states `qs` holds (a model without joints: as many as the outputs have room for)
+    let states = qs
+        .len()
+        .checked_div(n)
+        .unwrap_or_else(|| len(&poses).map_or(0, |l| l / 16));
     for (argument, got, per_state) in [
-        ("qs", qs.len(), n),
-        ("poses", poses.len(), 16),
-        ("jacobians", jacobians.len(), 6 * n),
+        ("qs", Some(qs.len()), n),
+        ("poses", len(&poses), 16),
+        ("jacobians", len(&jacobians), 6 * n),
     ] {
-        if got != states * per_state {
-            return Err(Error::DimensionMismatch {
-                argument,
-                expected: states * per_state,
-                got,
-            });
+        match got {
+            Some(got) if got != states * per_state => {
+                return Err(Error::DimensionMismatch {
+                    argument,
+                    expected: states * per_state,
+                    got,
+                })
+            }
+            _ => {}
         }
     }
     let parent = f.parent;
     let grouped = parent > 0
         && parent <= MAX_GROUP_JOINTS
         && model.has_dh_frames()
-        && reference == Reference::LocalWorldAligned;
+        && (jacobians.is_none() || reference == Reference::LocalWorldAligned);
     let full = if grouped { states / GROUP * GROUP } else { 0 };
     let mut s = 0;
     if full > 0 {
@@ -156,17 +251,28 @@ pub fn frame_poses_and_jacobians<S: Storage>(
                 frame_in_dh,
                 n,
                 q,
-                poses: &mut poses[16 * s..16 * (s + GROUP)],
-                jacobians: &mut jacobians[6 * n * s..6 * n * (s + GROUP)],
+                poses: poses
+                    .as_deref_mut()
+                    .map(|p| &mut p[16 * s..16 * (s + GROUP)]),
+                jacobians: jacobians
+                    .as_deref_mut()
+                    .map(|j| &mut j[6 * n * s..6 * n * (s + GROUP)]),
             });
             s += GROUP;
         }
     }
     for s in s..states {
-        let jac = &mut jacobians[6 * n * s..6 * n * (s + 1)];
         let q = &qs[n * s..n * (s + 1)];
-        let m = frame_jacobian_row_major(model, ws, q, frame, reference, jac)?;
-        m.write_row_major(&mut poses[16 * s..16 * (s + 1)]);
+        let pose = match jacobians.as_deref_mut() {
+            Some(j) => {
+                let j = &mut j[6 * n * s..6 * n * (s + 1)];
+                *frame_jacobian_row_major(model, ws, q, frame, reference, j)?
+            }
+            None => frame_placement(model, ws, q, frame)?,
+        };
+        if let Some(p) = poses.as_deref_mut() {
+            pose.write_row_major(&mut p[16 * s..16 * (s + 1)]);
+        }
     }
     Ok(())
 }
@@ -178,8 +284,8 @@ struct Group<'a> {
     frame_in_dh: &'a SE3<f64>,
     n: usize,
     q: &'a [f64],
-    poses: &'a mut [f64],
-    jacobians: &'a mut [f64],
+    poses: Option<&'a mut [f64]>,
+    jacobians: Option<&'a mut [f64]>,
 }
 
 /// [`group`] in the widest registers the processor has: AVX (checked once per group: a
@@ -286,30 +392,35 @@ fn group<W: Lanes4>(work: Group<'_>) {
         }
         (origins[k], axes[k]) = (p, r[2]);
     }
-    // the frame: F_n · (f in F_n), the sums of SE3::compose
-    let b = &frame_in_dh.rotation;
-    let rotation: [[[f64; GROUP]; 3]; 3] = core::array::from_fn(|c| {
-        let (b0, b1, b2) = (
-            W::splat(b[(0, c)]),
-            W::splat(b[(1, c)]),
-            W::splat(b[(2, c)]),
-        );
-        core::array::from_fn(|i| (r[0][i] * b0 + r[1][i] * b1 + r[2][i] * b2).store())
-    });
+    // the frame's origin o_n: F_n · (f in F_n), the sums of SE3::compose
     let bt = &frame_in_dh.translation;
     let (tx, ty, tz) = (W::splat(bt.x), W::splat(bt.y), W::splat(bt.z));
     let o_n: Vec3<W> = core::array::from_fn(|i| r[0][i] * tx + r[1][i] * ty + r[2][i] * tz + p[i]);
-    let o_n_lanes = o_n.map(|x| x.store());
-    for l in 0..GROUP {
-        let pose = &mut poses[16 * l..16 * (l + 1)];
-        for i in 0..3 {
-            for c in 0..3 {
-                pose[4 * i + c] = rotation[c][i][l];
+    if let Some(poses) = poses {
+        let b = &frame_in_dh.rotation;
+        let rotation: [[[f64; GROUP]; 3]; 3] = core::array::from_fn(|c| {
+            let (b0, b1, b2) = (
+                W::splat(b[(0, c)]),
+                W::splat(b[(1, c)]),
+                W::splat(b[(2, c)]),
+            );
+            core::array::from_fn(|i| (r[0][i] * b0 + r[1][i] * b1 + r[2][i] * b2).store())
+        });
+        let o_n = o_n.map(|x| x.store());
+        for l in 0..GROUP {
+            let pose = &mut poses[16 * l..16 * (l + 1)];
+            for i in 0..3 {
+                for c in 0..3 {
+                    pose[4 * i + c] = rotation[c][i][l];
+                }
+                pose[4 * i + 3] = o_n[i][l];
             }
-            pose[4 * i + 3] = o_n_lanes[i][l];
+            pose[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
         }
-        pose[12..16].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
     }
+    let Some(jacobians) = jacobians else {
+        return;
+    };
     // the rows: [(o_k − o_n) × z_k; z_k] (revolute), [z_k; 0] (prismatic), 0 past the frame
     for (k, joint) in joints.iter().enumerate() {
         let z = axes[k];
@@ -437,6 +548,28 @@ mod tests {
                         "{} frame {f} {reference:?}: Jacobians",
                         model.name()
                     );
+                    // one output at a time: the same bits, and frame_placement's poses
+                    let (mut p1, mut j1) =
+                        (vec![f64::NAN; 16 * count], vec![f64::NAN; 6 * n * count]);
+                    frame_placements(model, &mut ws, &qs, FrameId(f), &mut p1).unwrap();
+                    frame_jacobians_row_major(model, &mut ws, &qs, FrameId(f), reference, &mut j1)
+                        .unwrap();
+                    assert!(
+                        same_bits(&p1, &poses) && same_bits(&j1, &jacs),
+                        "{}",
+                        model.name()
+                    );
+                    let mut ws1 = Workspace::new(model);
+                    for (k, q) in qs.chunks_exact(n.max(1)).enumerate() {
+                        let m = frame_placement(model, &mut ws1, q, FrameId(f)).unwrap();
+                        let mut want = [0.0; 16];
+                        m.write_row_major(&mut want);
+                        assert!(
+                            same_bits(&p1[16 * k..16 * k + 16], &want),
+                            "{}",
+                            model.name()
+                        );
+                    }
                     let takes_groups = frame.parent > 0
                         && frame.parent <= MAX_GROUP_JOINTS
                         && model.has_dh_frames()
@@ -469,17 +602,30 @@ mod tests {
             let joints = &model.joints()[..parent];
             let frame_in_dh = model.frame_in_dh(tip);
             let run = |kernel: &dyn Fn(Group<'_>)| {
-                let (mut p, mut j) = (vec![f64::NAN; 16 * GROUP], vec![f64::NAN; 6 * n * GROUP]);
-                kernel(Group {
-                    joints,
-                    frame_in_dh,
-                    n,
-                    q: &qs,
-                    poses: &mut p,
-                    jacobians: &mut j,
-                });
-                let same = same_bits(&p, &poses) && same_bits(&j, &jacs);
-                assert!(same, "{}", model.name());
+                // both outputs, then each alone
+                for (want_p, want_j) in [(true, true), (true, false), (false, true)] {
+                    let (mut p, mut j) =
+                        (vec![f64::NAN; 16 * GROUP], vec![f64::NAN; 6 * n * GROUP]);
+                    kernel(Group {
+                        joints,
+                        frame_in_dh,
+                        n,
+                        q: &qs,
+                        poses: want_p.then_some(&mut p[..]),
+                        jacobians: want_j.then_some(&mut j[..]),
+                    });
+                    let p_ok = if want_p {
+                        same_bits(&p, &poses)
+                    } else {
+                        p.iter().all(|x| x.is_nan())
+                    };
+                    let j_ok = if want_j {
+                        same_bits(&j, &jacs)
+                    } else {
+                        j.iter().all(|x| x.is_nan())
+                    };
+                    assert!(p_ok && j_ok, "{} {want_p} {want_j}", model.name());
+                }
             };
             run(&|g| group::<lanes::Portable>(g));
             #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
