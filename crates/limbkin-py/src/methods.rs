@@ -24,6 +24,7 @@ use limbkin_core::algo::jacobian::{
     analytic_jacobian, frame_jacobian_row_major, frame_jacobian_time_variation, frame_velocity,
 };
 use limbkin_core::algo::kinematics::{forward_kinematics, frame_placement};
+use limbkin_core::algo::kinematics_batch::{frame_jacobians_row_major, frame_placements};
 use limbkin_core::algo::passive::passive_torques;
 use limbkin_core::algo::rnea::{gravity_torques, nonlinear_effects, rnea, static_torques};
 use limbkin_core::{FrameId, Reference};
@@ -34,7 +35,8 @@ batched_methods! {
     /// fk(q, frame=None, out=None) -> (4, 4) or (B, 4, 4)
     ///
     /// Pose of `frame` (default: the tool frame) in the base frame. `q`: (dof,) or (B, dof).
-    fn fk(q; frame: FrameId = None) -> [4, 4] = |m, ws| frame_placement(m, ws, q, frame);
+    fn fk(q; frame: FrameId = None) -> [4, 4] = |m, ws| frame_placement(m, ws, q, frame),
+        rows |m, ws, out| frame_placements(m, ws, q, frame, out);
 
     /// fk_all(q, out=None) -> (dof+1, 4, 4) or (B, dof+1, 4, 4)
     ///
@@ -48,7 +50,8 @@ batched_methods! {
     /// and angular velocity in base axes (the lecture's J); "local": the same in the frame's
     /// axes; "world": spatial twist at the base origin (Pinocchio's WORLD).
     fn jacobian(q; frame: FrameId = None, reference: Reference = "local_world_aligned") -> [6, dof]
-        = |m, ws, out| frame_jacobian_row_major(m, ws, q, frame, reference, out).map(|_| ());
+        = |m, ws, out| frame_jacobian_row_major(m, ws, q, frame, reference, out).map(|_| ()),
+        rows |m, ws, out| frame_jacobians_row_major(m, ws, q, frame, reference, out);
 
     /// jacobian_dot(q, qd, frame=None, reference="local_world_aligned", out=None) -> (6, dof) or (B, 6, dof)
     ///
