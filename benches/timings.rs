@@ -31,7 +31,7 @@ use std::sync::Barrier;
 use std::time::Instant;
 
 use limbkin_core::algo::{
-    aba, cholesky, coriolis, crba, jacobian, kinematics, kinematics_batch, rnea,
+    aba, cholesky, coriolis, crba, dynamics_batch, jacobian, kinematics, kinematics_batch, rnea,
 };
 use limbkin_core::parse::urdf::UrdfOptions;
 use limbkin_core::{Model, Reference, Workspace};
@@ -80,6 +80,30 @@ fn time_burst(n_states: usize, k0: usize, count: usize, mut run: impl FnMut(usiz
         run((k0 + k) % n_states);
     }
     t0.elapsed().as_secs_f64() * 1e6 / count as f64
+}
+
+/// µs per state of one call of a batch function on `count` states from `k0` (copied one
+/// after the other, as a numpy batch holds them: `q`, `q̇`, `q̈`), after one untimed call.
+fn time_batch(
+    (qs, vs, as_): (&[f64], &[f64], &[f64]),
+    n: usize,
+    (k0, count): (usize, usize),
+    mut run: impl FnMut(&[f64], &[f64], &[f64], &mut [f64]),
+) -> f64 {
+    let n_states = qs.len() / n;
+    let copy = |x: &[f64]| -> Vec<f64> {
+        (0..count)
+            .flat_map(|k| st(x, n, (k0 + k) % n_states).iter().copied())
+            .collect()
+    };
+    let (q, v, a) = (copy(qs), copy(vs), copy(as_));
+    let mut out = vec![0.0; count * n];
+    run(&q, &v, &a, &mut out);
+    let t0 = Instant::now();
+    run(black_box(&q), black_box(&v), black_box(&a), &mut out);
+    let us = t0.elapsed().as_secs_f64() * 1e6 / count as f64;
+    black_box(&out);
+    us
 }
 
 /// µs per state of the Python module's fused `fk_jacobian` batch kernel
@@ -274,6 +298,19 @@ fn main() {
             // what Python's minv(method="auto") runs up to 8 joints (not in bench-cpp's table)
             "minv_cholesky" => time_burst(ns, k0, count, |k| {
                 black_box(cholesky::minv_cholesky(model, ws, q(k)).ok());
+            }),
+            // the batch kernels of the Python module's rnea, nonlinear_effects and
+            // gravity_torques batches, one thread (four states at a time)
+            "rnea_batch" => time_batch((qs, vs, as_), n, (k0, count), |q, v, a, out| {
+                dynamics_batch::rnea_batch(model, ws, q, v, a, out).expect("rnea batch");
+            }),
+            "nonlinear_effects_batch" => {
+                time_batch((qs, vs, as_), n, (k0, count), |q, v, _, out| {
+                    dynamics_batch::nonlinear_effects_batch(model, ws, q, v, out).expect("h batch");
+                })
+            }
+            "gravity_batch" => time_batch((qs, vs, as_), n, (k0, count), |q, _, _, out| {
+                dynamics_batch::gravity_torques_batch(model, ws, q, out).expect("g batch");
             }),
             "coriolis" => time_burst(ns, k0, count, |k| {
                 black_box(coriolis::coriolis_matrix(model, ws, q(k), v(k)).ok());

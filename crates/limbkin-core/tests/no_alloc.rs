@@ -8,6 +8,9 @@ use limbkin_core::algo::aba::{aba, forward_dynamics, minv};
 use limbkin_core::algo::cholesky::minv_cholesky;
 use limbkin_core::algo::coriolis::{coriolis_matrix, lagrange_torques};
 use limbkin_core::algo::crba::crba;
+use limbkin_core::algo::dynamics_batch::{
+    gravity_torques_batch, nonlinear_effects_batch, rnea_batch,
+};
 use limbkin_core::algo::energy::{kinetic_energy, kinetic_energy_per_body, potential_energy};
 use limbkin_core::algo::external::ExternalWrench;
 use limbkin_core::algo::jacobian::{
@@ -17,7 +20,9 @@ use limbkin_core::algo::jacobian::{
 use limbkin_core::algo::kinematics::{
     forward_kinematics, forward_kinematics_all_frames, frame_placement, update_frame_placements,
 };
-use limbkin_core::algo::kinematics_batch::frame_poses_and_jacobians;
+use limbkin_core::algo::kinematics_batch::{
+    frame_jacobians_row_major, frame_placements, frame_poses_and_jacobians,
+};
 use limbkin_core::algo::passive::passive_torques;
 use limbkin_core::algo::rnea::{
     gravity_torques, joint_reaction_wrenches, nonlinear_effects, rnea, static_torques,
@@ -184,9 +189,13 @@ fn every_algorithm_allocates_nothing<S: Storage>(model: &Model<f64, S>) {
         .collect();
     let (mut batch_poses, mut batch_jacs, mut rows) =
         (vec![0.0; 16 * 9], vec![0.0; 42 * 9], [0.0; 42]);
+    let mut batch_taus = vec![0.0; 7 * 9];
     let count = allocations_in(|| {
         for _ in 0..10 {
             forward_kinematics(&model, &mut ws, &q).unwrap();
+            rnea_batch(&model, &mut ws, &qs, &qs, &qs, &mut batch_taus).unwrap();
+            nonlinear_effects_batch(&model, &mut ws, &qs, &qs, &mut batch_taus).unwrap();
+            gravity_torques_batch(&model, &mut ws, &qs, &mut batch_taus).unwrap();
             update_frame_placements(&model, &mut ws).unwrap();
             forward_kinematics_all_frames(&model, &mut ws, &q).unwrap();
             frame_placement(&model, &mut ws, &q, frame).unwrap();
@@ -211,7 +220,10 @@ fn every_algorithm_allocates_nothing<S: Storage>(model: &Model<f64, S>) {
                     &mut batch_jacs,
                 )
                 .unwrap();
+                frame_jacobians_row_major(&model, &mut ws, &qs, model.tip(), r, &mut batch_jacs)
+                    .unwrap();
             }
+            frame_placements(&model, &mut ws, &qs, frame, &mut batch_poses).unwrap();
             analytic_jacobian(&model, &mut ws, &q, model.tip()).unwrap();
             let f = [ExternalWrench::new(
                 model.tip(),

@@ -19,6 +19,9 @@ use limbkin_core::algo::aba::{aba, forward_dynamics, minv};
 use limbkin_core::algo::cholesky::minv_cholesky;
 use limbkin_core::algo::coriolis::{coriolis_matrix, lagrange_torques};
 use limbkin_core::algo::crba::crba;
+use limbkin_core::algo::dynamics_batch::{
+    gravity_torques_batch, nonlinear_effects_batch, rnea_batch,
+};
 use limbkin_core::algo::energy::{kinetic_energy, kinetic_energy_per_body, potential_energy};
 use limbkin_core::algo::jacobian::{
     analytic_jacobian, frame_jacobian_row_major, frame_jacobian_time_variation, frame_velocity,
@@ -79,13 +82,16 @@ batched_methods! {
     /// rnea(q, qd, qdd, f_ext=None, f_ext_reference="local", out=None) -> (dof,) or (B, dof)
     ///
     /// Inverse dynamics τ = M(q) q̈ + C(q, q̇) q̇ + g(q) − Σ Jᵀ f_ext (recursive Newton–Euler).
-    fn rnea(q, qd, qdd; f_ext) -> [dof] = |m, ws| rnea(m, ws, q, qd, qdd, f_ext);
+    fn rnea(q, qd, qdd; f_ext) -> [dof] = |m, ws| rnea(m, ws, q, qd, qdd, f_ext),
+        rows |m, ws, out| rnea_batch(m, ws, q, qd, qdd, out);
 
     /// gravity_torques(q, out=None) -> (dof,) or (B, dof): g(q), the torques holding the arm still.
-    fn gravity_torques(q) -> [dof] = |m, ws| gravity_torques(m, ws, q);
+    fn gravity_torques(q) -> [dof] = |m, ws| gravity_torques(m, ws, q),
+        rows |m, ws, out| gravity_torques_batch(m, ws, q, out);
 
     /// nonlinear_effects(q, qd, out=None) -> (dof,) or (B, dof): h = C(q, q̇) q̇ + g(q).
-    fn nonlinear_effects(q, qd) -> [dof] = |m, ws| nonlinear_effects(m, ws, q, qd);
+    fn nonlinear_effects(q, qd) -> [dof] = |m, ws| nonlinear_effects(m, ws, q, qd),
+        rows |m, ws, out| nonlinear_effects_batch(m, ws, q, qd, out);
 
     /// static_torques(q, f_ext=None, f_ext_reference="local", out=None) -> (dof,) or (B, dof)
     ///

@@ -10,7 +10,8 @@
 
 use crate::model::dh_frames::{DhLink, RightAngle};
 use crate::model::joint::{Joint, JointKind};
-use crate::spatial::sincos::sin_cos_slice;
+use crate::spatial::lanes::{Lanes4, Num};
+use crate::spatial::sincos::{sin_cos_group, sin_cos_slice};
 use crate::storage::VectorBuf;
 use crate::Real;
 
@@ -45,6 +46,40 @@ pub(crate) fn link_angles<T: Real>(
                 (c, s, dh.d0)
             }
             JointKind::Prismatic => (dh.cos_theta0, dh.sin_theta0, dh.d0 + q[i]),
+        };
+    }
+}
+
+/// [`link_angles`] for the four states `q` of a batch group (state `l`'s joint `k` at
+/// `q[l · stride + k]`), into `cos`, `sin`, `d` (one entry per joint): lane by lane the
+/// same operations, so the same bits.
+#[inline(always)]
+pub(crate) fn link_angles_lanes<W: Lanes4>(
+    joints: &[Joint<f64>],
+    q: &[f64],
+    stride: usize,
+    cos: &mut [W],
+    sin: &mut [W],
+    d: &mut [W],
+) {
+    for (k, joint) in joints.iter().enumerate() {
+        let dh = &joint.dh;
+        let qk = W::gather(&q[k..], stride);
+        (cos[k], sin[k], d[k]) = match joint.kind {
+            JointKind::Revolute => {
+                let (s, c) = sin_cos_group(&qk.store());
+                let (c, s) = turn(
+                    dh.offset,
+                    (dh.cos_theta0, dh.sin_theta0),
+                    (W::load(&c), W::load(&s)),
+                );
+                (c, s, W::splat(dh.d0))
+            }
+            JointKind::Prismatic => (
+                W::splat(dh.cos_theta0),
+                W::splat(dh.sin_theta0),
+                W::splat(dh.d0) + qk,
+            ),
         };
     }
 }
@@ -123,15 +158,20 @@ pub(crate) fn dh_chain<T: Real>(
 /// A motion `[v; ω]` in link `k − 1`'s frame, expressed in link `k`'s: through `Rx(α)ᵀ`,
 /// the shift `Tx(a)` (`v += ω × a x̂`), `Rz(θ)ᵀ` and the shift `Tz(d)` (`v += ω × d ẑ`).
 #[inline(always)]
-pub(crate) fn motion_down<T: Real>(m: &mut [T; 6], dh: &DhLink<T>, (ct, st): (T, T), d: T) {
+pub(crate) fn motion_down<T: Real, A: Num<T>>(
+    m: &mut [A; 6],
+    dh: &DhLink<T>,
+    (ct, st): (A, A),
+    d: A,
+) {
     let [vx, vy, vz, wx, wy, wz] = *m;
     // Rx(α)ᵀ (multiplied out even for the right angles: a branch per step cost more in the
     // CRBA's and RNEA's loops than the products, A/B 1.05–1.07 on the 7-joint arms)
-    let (c, s) = (dh.cos_alpha, dh.sin_alpha);
+    let (c, s) = (A::splat(dh.cos_alpha), A::splat(dh.sin_alpha));
     let (vy, vz) = (c * vy + s * vz, c * vz - s * vy);
     let (wy, wz) = (c * wy + s * wz, c * wz - s * wy);
     // Tx(a): ω × a x̂ = a (0, ω_z, −ω_y)
-    let a = dh.a;
+    let a = A::splat(dh.a);
     let (vy, vz) = (vy + a * wz, vz - a * wy);
     // Rz(θ)ᵀ
     let (vx, vy) = (ct * vx + st * vy, ct * vy - st * vx);
@@ -145,7 +185,12 @@ pub(crate) fn motion_down<T: Real>(m: &mut [T; 6], dh: &DhLink<T>, (ct, st): (T,
 /// link `k − 1`'s: `n += t × f` for the shifts, `(f, n) ← (R f, R n)` for the rotations
 /// (the transpose of [`motion_down`]: power `fᵀ m` is the same in both frames).
 #[inline(always)]
-pub(crate) fn wrench_up<T: Real>(w: &mut [T; 6], dh: &DhLink<T>, (ct, st): (T, T), d: T) {
+pub(crate) fn wrench_up<T: Real, A: Num<T>>(
+    w: &mut [A; 6],
+    dh: &DhLink<T>,
+    (ct, st): (A, A),
+    d: A,
+) {
     let [fx, fy, fz, nx, ny, nz] = *w;
     // Tz(d): t × f = d (−f_y, f_x, 0)
     let (nx, ny) = (nx - d * fy, ny + d * fx);
@@ -153,10 +198,10 @@ pub(crate) fn wrench_up<T: Real>(w: &mut [T; 6], dh: &DhLink<T>, (ct, st): (T, T
     let (fx, fy) = (ct * fx - st * fy, st * fx + ct * fy);
     let (nx, ny) = (ct * nx - st * ny, st * nx + ct * ny);
     // Tx(a): t × f = a (0, −f_z, f_y)
-    let a = dh.a;
+    let a = A::splat(dh.a);
     let (ny, nz) = (ny - a * fz, nz + a * fy);
     // Rx(α) (multiplied out: see `motion_down`)
-    let (c, s) = (dh.cos_alpha, dh.sin_alpha);
+    let (c, s) = (A::splat(dh.cos_alpha), A::splat(dh.sin_alpha));
     let (fy, fz) = (c * fy - s * fz, s * fy + c * fz);
     let (ny, nz) = (c * ny - s * nz, s * ny + c * nz);
     *w = [fx, fy, fz, nx, ny, nz];
@@ -167,7 +212,12 @@ pub(crate) fn wrench_up<T: Real>(w: &mut [T; 6], dh: &DhLink<T>, (ct, st): (T, T
 /// angles (their `(c, s)` are exactly 0 and ±1, so the products would give the same
 /// numbers, up to the sign of a zero).
 #[inline(always)]
-pub(crate) fn turn<T: Real>(class: RightAngle, (c, s): (T, T), (x, y): (T, T)) -> (T, T) {
+pub(crate) fn turn<T: Real, A: Num<T>>(
+    class: RightAngle,
+    (c, s): (T, T),
+    (x, y): (A, A),
+) -> (A, A) {
+    let (c, s) = (A::splat(c), A::splat(s));
     match class {
         RightAngle::Zero => (x, y),
         RightAngle::Quarter => (-y, x),
@@ -179,13 +229,13 @@ pub(crate) fn turn<T: Real>(class: RightAngle, (c, s): (T, T), (x, y): (T, T)) -
 
 /// `Rx(α)` on the `(y, z)` components of a vector ([`turn`] by the twist).
 #[inline(always)]
-pub(crate) fn rot_x<T: Real>(dh: &DhLink<T>, yz: (T, T)) -> (T, T) {
+pub(crate) fn rot_x<T: Real, A: Num<T>>(dh: &DhLink<T>, yz: (A, A)) -> (A, A) {
     turn(dh.twist, (dh.cos_alpha, dh.sin_alpha), yz)
 }
 
 /// `Rx(α)ᵀ = Rx(−α)` on the `(y, z)` components: `(c y + s z, c z − s y)`.
 #[inline(always)]
-pub(crate) fn rot_x_t<T: Real>(dh: &DhLink<T>, yz: (T, T)) -> (T, T) {
+pub(crate) fn rot_x_t<T: Real, A: Num<T>>(dh: &DhLink<T>, yz: (A, A)) -> (A, A) {
     let reversed = match dh.twist {
         RightAngle::Quarter => RightAngle::MinusQuarter,
         RightAngle::MinusQuarter => RightAngle::Quarter,
@@ -196,7 +246,7 @@ pub(crate) fn rot_x_t<T: Real>(dh: &DhLink<T>, yz: (T, T)) -> (T, T) {
 
 /// `S_kᵀ w`: the moment about `z` (revolute) or the force along `z` (prismatic).
 #[inline(always)]
-pub(crate) fn project<T: Real>(kind: JointKind, w: &[T; 6]) -> T {
+pub(crate) fn project<A: Copy>(kind: JointKind, w: &[A; 6]) -> A {
     match kind {
         JointKind::Revolute => w[5],
         JointKind::Prismatic => w[2],

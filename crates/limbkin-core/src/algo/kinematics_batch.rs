@@ -30,12 +30,12 @@ use crate::model::dh_frames::RightAngle;
 use crate::model::frame::FrameId;
 use crate::model::joint::{Joint, JointKind};
 use crate::model::{Model, Reference};
-use crate::spatial::lanes::{self, Lanes4};
+use crate::spatial::lanes::{run_widest, LaneKernel, Lanes4};
 use crate::spatial::se3::SE3;
-use crate::spatial::sincos::sin_cos_group;
 use crate::storage::Storage;
 use crate::workspace::Workspace;
 
+use super::dh_steps::link_angles_lanes;
 use super::jacobian::frame_jacobian_row_major;
 use super::kinematics::frame_placement;
 
@@ -66,19 +66,6 @@ fn turn_columns<W: Lanes4>(c: W, s: W, u: Vec3<W>, v: Vec3<W>) -> (Vec3<W>, Vec3
         core::array::from_fn(|i| c * u[i] + s * v[i]),
         core::array::from_fn(|i| c * v[i] - s * u[i]),
     )
-}
-
-/// `(c x − s y, s x + c y)` by a right-angle class (the lanes of `dh_steps::turn`).
-#[inline(always)]
-fn turn_pair<W: Lanes4>(class: RightAngle, (c, s): (f64, f64), (x, y): (W, W)) -> (W, W) {
-    let (c, s) = (W::splat(c), W::splat(s));
-    match class {
-        RightAngle::Zero => (x, y),
-        RightAngle::Quarter => (-y, x),
-        RightAngle::MinusQuarter => (y, -x),
-        RightAngle::Half => (-x, -y),
-        RightAngle::General => (c * x - s * y, s * x + c * y),
-    }
 }
 
 /// Writes the poses (row-major 4 × 4, 16 numbers a state) and the Jacobians of `frame` in
@@ -246,7 +233,7 @@ fn batch<S: Storage>(
             if q.chunks_exact(n).any(|q| check_vector("q", q, n).is_err()) {
                 break; // the state-by-state loop below writes the states before the bad one
             }
-            run_group(Group {
+            run_widest(Group {
                 joints,
                 frame_in_dh,
                 n,
@@ -288,32 +275,11 @@ struct Group<'a> {
     jacobians: Option<&'a mut [f64]>,
 }
 
-/// [`group`] in the widest registers the processor has: AVX (checked once per group: a
-/// cached load and a branch), else SSE2 on x86-64, plain arrays elsewhere.
-#[inline]
-fn run_group(work: Group<'_>) {
-    #[cfg(all(feature = "std", target_arch = "x86_64", target_feature = "sse2"))]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the processor has AVX2 (checked on the line above), the one requirement
-        // of `group_avx2`'s `target_feature`.
-        #[allow(unsafe_code)]
-        unsafe {
-            group_avx2(work)
-        };
-        return;
+impl LaneKernel for Group<'_> {
+    #[inline(always)]
+    fn run<W: Lanes4>(self) {
+        group::<W>(self);
     }
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-    group::<lanes::Sse2>(work);
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
-    group::<lanes::Portable>(work);
-}
-
-/// [`group`] in AVX registers, compiled for AVX2 (the same operations: only the register
-/// width differs). The one place [`lanes::Avx`] is used.
-#[cfg(all(feature = "std", target_arch = "x86_64", target_feature = "sse2"))]
-#[target_feature(enable = "avx2")]
-fn group_avx2(work: Group<'_>) {
-    group::<lanes::Avx>(work);
 }
 
 /// The poses and LOCAL_WORLD_ALIGNED Jacobians of one [`Group`]:
@@ -345,21 +311,11 @@ fn group<W: Lanes4>(work: Group<'_>) {
     // each joint's origin o_k and axis z_k, until o_n is known
     let mut origins = [[W::splat(0.0); 3]; MAX_GROUP_JOINTS];
     let mut axes = [[W::splat(0.0); 3]; MAX_GROUP_JOINTS];
+    let zeros = [W::splat(0.0); MAX_GROUP_JOINTS];
+    let (mut cos, mut sin, mut d) = (zeros, zeros, zeros);
+    link_angles_lanes(joints, q, n, &mut cos, &mut sin, &mut d);
     for (k, joint) in joints.iter().enumerate() {
         let dh = &joint.dh;
-        // link_angles: (cos θ_k, sin θ_k), d_k
-        let qk = W::gather(&q[k..], n);
-        let (cos_t, sin_t) = match joint.kind {
-            JointKind::Revolute => {
-                let (s, c) = sin_cos_group(&qk.store());
-                turn_pair(
-                    dh.offset,
-                    (dh.cos_theta0, dh.sin_theta0),
-                    (W::load(&c), W::load(&s)),
-                )
-            }
-            JointKind::Prismatic => (W::splat(dh.cos_theta0), W::splat(dh.sin_theta0)),
-        };
         if k > 0 {
             // · Rx(α), then · Tx(a)
             let (r1, r2) = (r[1], r[2]);
@@ -377,17 +333,16 @@ fn group<W: Lanes4>(work: Group<'_>) {
             }
         }
         // · Rz(θ), then · Tz(d)
-        (r[0], r[1]) = turn_columns(cos_t, sin_t, r[0], r[1]);
+        (r[0], r[1]) = turn_columns(cos[k], sin[k], r[0], r[1]);
         match joint.kind {
             JointKind::Revolute => {
                 if dh.d0 != 0.0 {
-                    p = add3(p, scale(W::splat(dh.d0), r[2]));
+                    p = add3(p, scale(d[k], r[2]));
                 }
             }
             JointKind::Prismatic => {
-                let d = W::splat(dh.d0) + qk;
-                let moved = add3(p, scale(d, r[2]));
-                p = core::array::from_fn(|i| W::where_nonzero(d, moved[i], p[i]));
+                let moved = add3(p, scale(d[k], r[2]));
+                p = core::array::from_fn(|i| W::where_nonzero(d[k], moved[i], p[i]));
             }
         }
         (origins[k], axes[k]) = (p, r[2]);
@@ -458,6 +413,7 @@ mod tests {
     use super::*;
     use crate::algo::dh_steps::tests::{chain, models_with_random_chains};
     use crate::rng::SplitMix64;
+    use crate::spatial::lanes;
 
     const REFERENCES: [Reference; 3] = [
         Reference::LocalWorldAligned,
@@ -634,7 +590,7 @@ mod tests {
             if std::arch::is_x86_feature_detected!("avx2") {
                 // SAFETY: AVX2 detected on the line above.
                 #[allow(unsafe_code)]
-                run(&|g| unsafe { group_avx2(g) });
+                run(&|g| unsafe { lanes::run_avx2(g) });
             }
         }
     }

@@ -5,6 +5,7 @@ pub mod cholesky;
 pub mod coriolis;
 pub mod crba;
 pub(crate) mod dh_steps;
+pub mod dynamics_batch;
 pub mod energy;
 pub mod external;
 pub mod jacobian;

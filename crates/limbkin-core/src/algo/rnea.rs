@@ -35,6 +35,7 @@ use super::kinematics::forward_kinematics_unchecked;
 use crate::error::{check_state, check_vector, Result};
 use crate::model::joint::JointKind;
 use crate::model::{Model, Reference};
+use crate::spatial::lanes::{Lanes4, Num};
 use crate::spatial::{force::Force, inertia::OriginInertia, motion::Motion};
 use crate::storage::{Storage, VectorBuf};
 use crate::workspace::{CrbaData, KinematicsData, RneaData, Workspace};
@@ -130,10 +131,36 @@ fn rnea_dh_unchecked<T: Real, S: Storage>(
 ) {
     let joints = model.joints();
     let (cos, sin, dd, wrenches) = angles_and_scratch(joints, q, ws);
-    let z = T::zero();
-    // the base's acceleration −g, in F_0's axes
     let g = joints[0].dh.base_frame.rotation.tr_mul(model.gravity());
-    let (mut v, mut a) = ([z; 6], [-g.x, -g.y, -g.z, z, z, z]);
+    rnea_dh_steps(
+        joints,
+        [g.x, g.y, g.z],
+        (cos, sin, dd),
+        qd,
+        qdd,
+        wrenches,
+        tau,
+    );
+}
+
+/// The passes of [`rnea_dh_unchecked`] once the links' angles `(cos θ_k, sin θ_k, d_k)` are
+/// known, for one state (`A = T`) or four at once (`A` a [`Lanes4`](crate::spatial::lanes::Lanes4)
+/// of [`dynamics_batch`](super::dynamics_batch): the same operations lane by lane). `g` is
+/// gravity in `F_0`'s axes; `wrenches` (six numbers per link) is scratch.
+#[inline(always)]
+pub(crate) fn rnea_dh_steps<T: Real, A: BodyWrench<T>>(
+    joints: &[crate::model::joint::Joint<T>],
+    g: [T; 3],
+    (cos, sin, dd): (&[A], &[A], &[A]),
+    qd: Option<&[A]>,
+    qdd: Option<&[A]>,
+    wrenches: &mut [A],
+    tau: &mut [A],
+) {
+    let z = A::splat(T::zero());
+    // the base's acceleration −g, in F_0's axes
+    let [gx, gy, gz] = [-g[0], -g[1], -g[2]].map(A::splat);
+    let (mut v, mut a) = ([z; 6], [gx, gy, gz, z, z, z]);
     for (k, joint) in joints.iter().enumerate() {
         let (dh, angles) = (&joint.dh, (cos[k], sin[k]));
         motion_down(&mut v, dh, angles, dd[k]);
@@ -142,29 +169,29 @@ fn rnea_dh_unchecked<T: Real, S: Storage>(
         // + S q̇, + v × S q̇ (S q̇ × S q̇ = 0: v may include it), + S q̈; S = z
         match joint.kind {
             JointKind::Revolute => {
-                v[5] += qd_k;
-                a[0] += qd_k * v[1];
-                a[1] -= qd_k * v[0];
-                a[3] += qd_k * v[4];
-                a[4] -= qd_k * v[3];
-                a[5] += qdd_k;
+                v[5] = v[5] + qd_k;
+                a[0] = a[0] + qd_k * v[1];
+                a[1] = a[1] - qd_k * v[0];
+                a[3] = a[3] + qd_k * v[4];
+                a[4] = a[4] - qd_k * v[3];
+                a[5] = a[5] + qdd_k;
             }
             JointKind::Prismatic => {
-                v[2] += qd_k;
-                a[0] += qd_k * v[4];
-                a[1] -= qd_k * v[3];
-                a[2] += qdd_k;
+                v[2] = v[2] + qd_k;
+                a[0] = a[0] + qd_k * v[4];
+                a[1] = a[1] - qd_k * v[3];
+                a[2] = a[2] + qdd_k;
             }
         }
-        let f = body_wrench(&dh.body, &v, &a);
+        let f = A::body_wrench(&dh.body, &v, &a);
         wrenches[6 * k..6 * k + 6].copy_from_slice(&f);
     }
     // the child's wrench, in this link's frame
     let mut carried = [z; 6];
     for k in (0..joints.len()).rev() {
         let joint = &joints[k];
-        let mut f: [T; 6] = core::array::from_fn(|c| wrenches[6 * k + c] + carried[c]);
-        tau[k] = project(joint.kind, &f) + joint.armature * qdd.map_or(z, |x| x[k]);
+        let mut f: [A; 6] = core::array::from_fn(|c| wrenches[6 * k + c] + carried[c]);
+        tau[k] = project(joint.kind, &f) + A::splat(joint.armature) * qdd.map_or(z, |x| x[k]);
         if k > 0 {
             wrench_up(&mut f, &joint.dh, (cos[k], sin[k]), dd[k]);
             carried = f;
@@ -189,7 +216,20 @@ fn gravity_dh_unchecked<T: Real, S: Storage>(
     let joints = model.joints();
     let (cos, sin, dd, accelerations) = angles_and_scratch(joints, q, ws);
     let g = joints[0].dh.base_frame.rotation.tr_mul(model.gravity());
-    let [mut ax, mut ay, mut az] = [-g.x, -g.y, -g.z];
+    gravity_dh_steps(joints, [g.x, g.y, g.z], (cos, sin, dd), accelerations, tau);
+}
+
+/// The passes of [`gravity_dh_unchecked`] once the links' angles are known, for one state
+/// or four at once (as [`rnea_dh_steps`]); `accelerations` (six numbers per link) is scratch.
+#[inline(always)]
+pub(crate) fn gravity_dh_steps<T: Real, A: Num<T>>(
+    joints: &[crate::model::joint::Joint<T>],
+    g: [T; 3],
+    (cos, sin, dd): (&[A], &[A], &[A]),
+    accelerations: &mut [A],
+    tau: &mut [A],
+) {
+    let [mut ax, mut ay, mut az] = [-g[0], -g[1], -g[2]].map(A::splat);
     for (k, joint) in joints.iter().enumerate() {
         // Rx(α)ᵀ, then Rz(θ)ᵀ
         (ay, az) = rot_x_t(&joint.dh, (ay, az));
@@ -197,29 +237,30 @@ fn gravity_dh_unchecked<T: Real, S: Storage>(
         (ax, ay) = (ct * ax + st * ay, ct * ay - st * ax);
         accelerations[6 * k..6 * k + 3].copy_from_slice(&[ax, ay, az]);
     }
+    // the composite mass is the model's; the first moment turns with the links
     let z = T::zero();
-    let (mut mass, [mut hx, mut hy, mut hz]) = (z, [z; 3]);
+    let (mut mass, [mut hx, mut hy, mut hz]) = (z, [A::splat(z); 3]);
     for k in (0..joints.len()).rev() {
         let joint = &joints[k];
         let body = &joint.dh.body;
         mass += body.mass;
         (hx, hy, hz) = (
-            hx + body.first_moment.x,
-            hy + body.first_moment.y,
-            hz + body.first_moment.z,
+            hx + A::splat(body.first_moment.x),
+            hy + A::splat(body.first_moment.y),
+            hz + A::splat(body.first_moment.z),
         );
         let a = &accelerations[6 * k..6 * k + 3];
         tau[k] = match joint.kind {
             JointKind::Revolute => hx * a[1] - hy * a[0],
-            JointKind::Prismatic => mass * a[2],
+            JointKind::Prismatic => A::splat(mass) * a[2],
         };
         if k > 0 {
             // into link k − 1's frame: Tz(d), Rz(θ), Tx(a), Rx(α), as `wrench_up`
             let dh = &joint.dh;
             let (ct, st) = (cos[k], sin[k]);
-            hz += mass * dd[k];
+            hz = hz + A::splat(mass) * dd[k];
             (hx, hy) = (ct * hx - st * hy, st * hx + ct * hy);
-            hx += mass * dh.a;
+            hx = hx + A::splat(mass * dh.a);
             (hy, hz) = rot_x(dh, (hy, hz));
         }
     }
@@ -227,43 +268,121 @@ fn gravity_dh_unchecked<T: Real, S: Storage>(
 
 /// `I a + v ×* (I v)` for a body of mass `m`, first moment `h` and rotational inertia `I_o`
 /// about the frame origin: `I m = [m v − h × ω; I_o ω + h × v]` for `m = [v; ω]`, and
-/// `v ×* [p; L] = [ω × p; ω × L + v × p]`.
-#[inline(always)]
-fn body_wrench<T: Real>(body: &OriginInertia<T>, v: &[T; 6], a: &[T; 6]) -> [T; 6] {
-    let mass = body.mass;
-    let (h, r) = (&body.first_moment, &body.rotational);
-    let cross = |x: [T; 3], y: [T; 3]| {
+/// `v ×* [p; L] = [ω × p; ω × L + v × p]`: the body term of the RNEA, for one state (`T`)
+/// or four ([`Lanes4`]).
+///
+/// Two codings of the same sums in the same order (the batch tests check they give the
+/// same bits): one state keeps the closures, the code LLVM schedules best (rewritten without
+/// them, single-call RNEA ran 1.09–1.10 × slower, A/B on the three arms, with fewer
+/// instructions); four states use none, as a closure that is not inlined into the AVX2 copy
+/// of the batch kernel passes its lanes through memory, and a closure cannot be forced
+/// inline (with them, the batch ran 5 × slower than single calls).
+pub(crate) trait BodyWrench<T: Real>: Num<T> {
+    /// `I a + v ×* (I v)` for `body`.
+    fn body_wrench(body: &OriginInertia<T>, v: &[Self; 6], a: &[Self; 6]) -> [Self; 6];
+}
+
+impl<T: Real> BodyWrench<T> for T {
+    #[inline(always)]
+    fn body_wrench(body: &OriginInertia<T>, v: &[T; 6], a: &[T; 6]) -> [T; 6] {
+        let mass = body.mass;
+        let (h, r) = (&body.first_moment, &body.rotational);
+        let cross = |x: [T; 3], y: [T; 3]| {
+            [
+                x[1] * y[2] - x[2] * y[1],
+                x[2] * y[0] - x[0] * y[2],
+                x[0] * y[1] - x[1] * y[0],
+            ]
+        };
+        let h = [h.x, h.y, h.z];
+        let times = |m: &[T; 6]| -> ([T; 3], [T; 3]) {
+            let (lin, ang) = ([m[0], m[1], m[2]], [m[3], m[4], m[5]]);
+            let (hw, hv) = (cross(h, ang), cross(h, lin));
+            let p = [
+                mass * lin[0] - hw[0],
+                mass * lin[1] - hw[1],
+                mass * lin[2] - hw[2],
+            ];
+            let l: [T; 3] = core::array::from_fn(|i| {
+                r[(i, 0)] * ang[0] + r[(i, 1)] * ang[1] + r[(i, 2)] * ang[2] + hv[i]
+            });
+            (p, l)
+        };
+        let (ia_f, ia_n) = times(a);
+        let (p, l) = times(v);
+        let (lin, ang) = ([v[0], v[1], v[2]], [v[3], v[4], v[5]]);
+        let (wp, wl, vp) = (cross(ang, p), cross(ang, l), cross(lin, p));
         [
-            x[1] * y[2] - x[2] * y[1],
-            x[2] * y[0] - x[0] * y[2],
-            x[0] * y[1] - x[1] * y[0],
+            ia_f[0] + wp[0],
+            ia_f[1] + wp[1],
+            ia_f[2] + wp[2],
+            ia_n[0] + wl[0] + vp[0],
+            ia_n[1] + wl[1] + vp[1],
+            ia_n[2] + wl[2] + vp[2],
         ]
-    };
-    let h = [h.x, h.y, h.z];
-    let times = |m: &[T; 6]| -> ([T; 3], [T; 3]) {
-        let (lin, ang) = ([m[0], m[1], m[2]], [m[3], m[4], m[5]]);
-        let (hw, hv) = (cross(h, ang), cross(h, lin));
-        let p = [
-            mass * lin[0] - hw[0],
-            mass * lin[1] - hw[1],
-            mass * lin[2] - hw[2],
-        ];
-        let l: [T; 3] = core::array::from_fn(|i| {
-            r[(i, 0)] * ang[0] + r[(i, 1)] * ang[1] + r[(i, 2)] * ang[2] + hv[i]
-        });
-        (p, l)
-    };
-    let (ia_f, ia_n) = times(a);
-    let (p, l) = times(v);
-    let (lin, ang) = ([v[0], v[1], v[2]], [v[3], v[4], v[5]]);
-    let (wp, wl, vp) = (cross(ang, p), cross(ang, l), cross(lin, p));
+    }
+}
+
+impl<W: Lanes4> BodyWrench<f64> for W {
+    #[inline(always)]
+    fn body_wrench(body: &OriginInertia<f64>, v: &[W; 6], a: &[W; 6]) -> [W; 6] {
+        let mass = W::splat(body.mass);
+        let h = &body.first_moment;
+        let h = [W::splat(h.x), W::splat(h.y), W::splat(h.z)];
+        let (ia_f, ia_n) = inertia_times(mass, h, &body.rotational, a);
+        let (p, l) = inertia_times(mass, h, &body.rotational, v);
+        let (lin, ang) = ([v[0], v[1], v[2]], [v[3], v[4], v[5]]);
+        let (wp, wl, vp) = (cross(ang, p), cross(ang, l), cross(lin, p));
+        [
+            ia_f[0] + wp[0],
+            ia_f[1] + wp[1],
+            ia_f[2] + wp[2],
+            ia_n[0] + wl[0] + vp[0],
+            ia_n[1] + wl[1] + vp[1],
+            ia_n[2] + wl[2] + vp[2],
+        ]
+    }
+}
+
+/// `I m = [m v − h × ω; I_o ω + h × v]` for a motion `m = [v; ω]` (four states).
+#[inline(always)]
+fn inertia_times<W: Lanes4>(
+    mass: W,
+    h: [W; 3],
+    r: &nalgebra::Matrix3<f64>,
+    m: &[W; 6],
+) -> ([W; 3], [W; 3]) {
+    let (lin, ang) = ([m[0], m[1], m[2]], [m[3], m[4], m[5]]);
+    let (hw, hv) = (cross(h, ang), cross(h, lin));
+    let p = [
+        mass * lin[0] - hw[0],
+        mass * lin[1] - hw[1],
+        mass * lin[2] - hw[2],
+    ];
+    let l = [
+        W::splat(r[(0, 0)]) * ang[0]
+            + W::splat(r[(0, 1)]) * ang[1]
+            + W::splat(r[(0, 2)]) * ang[2]
+            + hv[0],
+        W::splat(r[(1, 0)]) * ang[0]
+            + W::splat(r[(1, 1)]) * ang[1]
+            + W::splat(r[(1, 2)]) * ang[2]
+            + hv[1],
+        W::splat(r[(2, 0)]) * ang[0]
+            + W::splat(r[(2, 1)]) * ang[1]
+            + W::splat(r[(2, 2)]) * ang[2]
+            + hv[2],
+    ];
+    (p, l)
+}
+
+/// `x × y` (four states).
+#[inline(always)]
+fn cross<W: Lanes4>(x: [W; 3], y: [W; 3]) -> [W; 3] {
     [
-        ia_f[0] + wp[0],
-        ia_f[1] + wp[1],
-        ia_f[2] + wp[2],
-        ia_n[0] + wl[0] + vp[0],
-        ia_n[1] + wl[1] + vp[1],
-        ia_n[2] + wl[2] + vp[2],
+        x[1] * y[2] - x[2] * y[1],
+        x[2] * y[0] - x[0] * y[2],
+        x[0] * y[1] - x[1] * y[0],
     ]
 }
 

@@ -18,14 +18,28 @@
 //! give the same bits as the scalar code.
 #![allow(unsafe_code)] // SSE2 (baseline) and AVX (after detection) intrinsics, see above
 
+use crate::Real;
 use core::ops::{Add, Mul, Neg, Sub};
 
-/// One number for each of four states, with the arithmetic of `f64` lane by lane.
-pub(crate) trait Lanes4:
+/// The arithmetic a recursion written once for one state (`T`) and for four (a
+/// [`Lanes4`]) needs: `+ − ×`, negation, and the model's constants (`T`) in every lane.
+/// For `T` itself `splat` is the identity, so the one-state code is what it was.
+pub(crate) trait Num<T>:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
 {
     /// `x` in every lane.
-    fn splat(x: f64) -> Self;
+    fn splat(x: T) -> Self;
+}
+
+impl<T: Real> Num<T> for T {
+    #[inline(always)]
+    fn splat(x: T) -> T {
+        x
+    }
+}
+
+/// One number for each of four states, with the arithmetic of `f64` lane by lane.
+pub(crate) trait Lanes4: Num<f64> {
     /// The four lanes from an array.
     fn load(x: &[f64; 4]) -> Self;
     /// The four lanes as an array.
@@ -68,11 +82,14 @@ impl Neg for Portable {
     }
 }
 
-impl Lanes4 for Portable {
+impl Num<f64> for Portable {
     #[inline(always)]
     fn splat(x: f64) -> Self {
         Self([x; 4])
     }
+}
+
+impl Lanes4 for Portable {
     #[inline(always)]
     fn load(x: &[f64; 4]) -> Self {
         Self(*x)
@@ -102,7 +119,7 @@ pub(crate) use x86::{Avx, Sse2};
 
 #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
 mod x86 {
-    use super::Lanes4;
+    use super::{Lanes4, Num};
     use core::arch::x86_64::*;
     use core::ops::{Add, Mul, Neg, Sub};
 
@@ -138,12 +155,15 @@ mod x86 {
         }
     }
 
-    impl Lanes4 for Sse2 {
+    impl Num<f64> for Sse2 {
         #[inline(always)]
         fn splat(x: f64) -> Self {
             // SAFETY: SSE2 baseline.
             unsafe { Self([_mm_set1_pd(x); 2]) }
         }
+    }
+
+    impl Lanes4 for Sse2 {
         #[inline(always)]
         fn load(x: &[f64; 4]) -> Self {
             // SAFETY: SSE2 baseline; both pointers are into `x` with two entries after them.
@@ -211,12 +231,15 @@ mod x86 {
         }
     }
 
-    impl Lanes4 for Avx {
+    impl Num<f64> for Avx {
         #[inline(always)]
         fn splat(x: f64) -> Self {
             // SAFETY: as above.
             unsafe { Self(_mm256_set1_pd(x)) }
         }
+    }
+
+    impl Lanes4 for Avx {
         #[inline(always)]
         fn load(x: &[f64; 4]) -> Self {
             // SAFETY: as above; the pointer is into `x`, four entries long.
@@ -244,4 +267,39 @@ mod x86 {
             }
         }
     }
+}
+
+/// Work for four states that runs in any [`Lanes4`]: a batch kernel's group.
+pub(crate) trait LaneKernel {
+    /// Does the work in lanes of type `W`.
+    fn run<W: Lanes4>(self);
+}
+
+/// Runs `kernel` in the widest registers the processor has: AVX (on x86-64 with `std`,
+/// when the processor has AVX2: a cached load and a branch), else SSE2 on x86-64, plain
+/// arrays elsewhere. The same bits in every case (module documentation).
+#[inline]
+pub(crate) fn run_widest<K: LaneKernel>(kernel: K) {
+    #[cfg(all(feature = "std", target_arch = "x86_64", target_feature = "sse2"))]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2 (checked on the line above), the one requirement
+        // of `run_avx2`.
+        unsafe { run_avx2(kernel) };
+        return;
+    }
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    kernel.run::<Sse2>();
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    kernel.run::<Portable>();
+}
+
+/// `kernel` in AVX registers, compiled for AVX2 (the same operations as the other widths:
+/// only the register width differs). The one place [`Avx`] is used.
+///
+/// # Safety
+/// The processor must have AVX2.
+#[cfg(all(feature = "std", target_arch = "x86_64", target_feature = "sse2"))]
+#[target_feature(enable = "avx2")]
+pub(crate) unsafe fn run_avx2<K: LaneKernel>(kernel: K) {
+    kernel.run::<Avx>();
 }
