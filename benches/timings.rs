@@ -83,10 +83,11 @@ fn time_burst(n_states: usize, k0: usize, count: usize, mut run: impl FnMut(usiz
 }
 
 /// µs per state of one call of a batch function on `count` states from `k0` (copied one
-/// after the other, as a numpy batch holds them: `q`, `q̇`, `q̈`), after one untimed call.
+/// after the other, as a numpy batch holds them: `q`, `q̇`, `q̈`; `width` output numbers a
+/// state), after one untimed call.
 fn time_batch(
     (qs, vs, as_): (&[f64], &[f64], &[f64]),
-    n: usize,
+    (n, width): (usize, usize),
     (k0, count): (usize, usize),
     mut run: impl FnMut(&[f64], &[f64], &[f64], &mut [f64]),
 ) -> f64 {
@@ -97,7 +98,7 @@ fn time_batch(
             .collect()
     };
     let (q, v, a) = (copy(qs), copy(vs), copy(as_));
-    let mut out = vec![0.0; count * n];
+    let mut out = vec![0.0; count * width];
     run(&q, &v, &a, &mut out);
     let t0 = Instant::now();
     run(black_box(&q), black_box(&v), black_box(&a), &mut out);
@@ -301,15 +302,18 @@ fn main() {
             }),
             // the batch kernels of the Python module's rnea, nonlinear_effects and
             // gravity_torques batches, one thread (four states at a time)
-            "rnea_batch" => time_batch((qs, vs, as_), n, (k0, count), |q, v, a, out| {
+            "rnea_batch" => time_batch((qs, vs, as_), (n, n), (k0, count), |q, v, a, out| {
                 dynamics_batch::rnea_batch(model, ws, q, v, a, out).expect("rnea batch");
             }),
             "nonlinear_effects_batch" => {
-                time_batch((qs, vs, as_), n, (k0, count), |q, v, _, out| {
+                time_batch((qs, vs, as_), (n, n), (k0, count), |q, v, _, out| {
                     dynamics_batch::nonlinear_effects_batch(model, ws, q, v, out).expect("h batch");
                 })
             }
-            "gravity_batch" => time_batch((qs, vs, as_), n, (k0, count), |q, _, _, out| {
+            "crba_batch" => time_batch((qs, vs, as_), (n, n * n), (k0, count), |q, _, _, out| {
+                dynamics_batch::mass_matrix_batch(model, ws, q, out).expect("M batch");
+            }),
+            "gravity_batch" => time_batch((qs, vs, as_), (n, n), (k0, count), |q, _, _, out| {
                 dynamics_batch::gravity_torques_batch(model, ws, q, out).expect("g batch");
             }),
             "coriolis" => time_burst(ns, k0, count, |k| {

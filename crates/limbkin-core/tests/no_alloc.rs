@@ -9,7 +9,7 @@ use limbkin_core::algo::cholesky::minv_cholesky;
 use limbkin_core::algo::coriolis::{coriolis_matrix, lagrange_torques};
 use limbkin_core::algo::crba::crba;
 use limbkin_core::algo::dynamics_batch::{
-    gravity_torques_batch, nonlinear_effects_batch, rnea_batch,
+    gravity_torques_batch, mass_matrix_batch, nonlinear_effects_batch, rnea_batch,
 };
 use limbkin_core::algo::energy::{kinetic_energy, kinetic_energy_per_body, potential_energy};
 use limbkin_core::algo::external::ExternalWrench;
@@ -189,13 +189,14 @@ fn every_algorithm_allocates_nothing<S: Storage>(model: &Model<f64, S>) {
         .collect();
     let (mut batch_poses, mut batch_jacs, mut rows) =
         (vec![0.0; 16 * 9], vec![0.0; 42 * 9], [0.0; 42]);
-    let mut batch_taus = vec![0.0; 7 * 9];
+    let (mut batch_taus, mut batch_mass) = (vec![0.0; 7 * 9], vec![0.0; 49 * 9]);
     let count = allocations_in(|| {
         for _ in 0..10 {
             forward_kinematics(&model, &mut ws, &q).unwrap();
             rnea_batch(&model, &mut ws, &qs, &qs, &qs, &mut batch_taus).unwrap();
             nonlinear_effects_batch(&model, &mut ws, &qs, &qs, &mut batch_taus).unwrap();
             gravity_torques_batch(&model, &mut ws, &qs, &mut batch_taus).unwrap();
+            mass_matrix_batch(&model, &mut ws, &qs, &mut batch_mass).unwrap();
             update_frame_placements(&model, &mut ws).unwrap();
             forward_kinematics_all_frames(&model, &mut ws, &q).unwrap();
             frame_placement(&model, &mut ws, &q, frame).unwrap();

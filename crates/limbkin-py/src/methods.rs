@@ -20,7 +20,7 @@ use limbkin_core::algo::cholesky::minv_cholesky;
 use limbkin_core::algo::coriolis::{coriolis_matrix, lagrange_torques};
 use limbkin_core::algo::crba::crba;
 use limbkin_core::algo::dynamics_batch::{
-    gravity_torques_batch, nonlinear_effects_batch, rnea_batch,
+    gravity_torques_batch, mass_matrix_batch, nonlinear_effects_batch, rnea_batch,
 };
 use limbkin_core::algo::energy::{kinetic_energy, kinetic_energy_per_body, potential_energy};
 use limbkin_core::algo::jacobian::{
@@ -99,7 +99,8 @@ batched_methods! {
     fn static_torques(q; f_ext) -> [dof] = |m, ws| static_torques(m, ws, q, f_ext);
 
     /// mass_matrix(q, out=None) -> (dof, dof) or (B, dof, dof): M(q) by CRBA, full and symmetric.
-    fn mass_matrix(q) -> [dof, dof] = |m, ws| crba(m, ws, q).map(Symmetric);
+    fn mass_matrix(q) -> [dof, dof] = |m, ws| crba(m, ws, q).map(Symmetric),
+        rows |m, ws, out| mass_matrix_batch(m, ws, q, out);
 
     /// minv(q, method="auto", out=None) -> (dof, dof) or (B, dof, dof): M(q)⁻¹, full and symmetric.
     ///

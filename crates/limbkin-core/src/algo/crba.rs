@@ -32,6 +32,7 @@ use crate::model::dh_frames::DhLink;
 use crate::model::joint::JointKind;
 use crate::model::Model;
 use crate::spatial::inertia::OriginInertia;
+use crate::spatial::lanes::Num;
 use crate::storage::Storage;
 use crate::workspace::{CrbaData, JacobianData, KinematicsData, Workspace};
 use crate::Real;
@@ -93,39 +94,51 @@ pub fn crba<'w, T: Real, S: Storage>(
 }
 
 /// A composite inertia about a link frame's origin, in its axes, by its ten numbers:
-/// mass `m`, first moment `h = m c` and the symmetric `I_o` (`OriginInertia`, unpacked).
+/// mass `m`, first moment `h = m c` and the symmetric `I_o` (`OriginInertia`, unpacked);
+/// of one state (`A = T`) or four (`A` a [`Lanes4`](crate::spatial::lanes::Lanes4)).
 #[derive(Clone, Copy)]
-struct Composite<T> {
-    m: T,
-    h: [T; 3],
+struct Composite<A> {
+    m: A,
+    h: [A; 3],
     /// `[xx, yy, zz, xy, xz, yz]`
-    i: [T; 6],
+    i: [A; 6],
 }
 
-impl<T: Real> Composite<T> {
-    fn of(o: &OriginInertia<T>) -> Self {
+impl<A: Copy> Composite<A> {
+    fn of<T: Real>(o: &OriginInertia<T>) -> Self
+    where
+        A: Num<T>,
+    {
         let r = &o.rotational;
+        let s = A::splat;
         Self {
-            m: o.mass,
-            h: [o.first_moment.x, o.first_moment.y, o.first_moment.z],
+            m: s(o.mass),
+            h: [
+                s(o.first_moment.x),
+                s(o.first_moment.y),
+                s(o.first_moment.z),
+            ],
             i: [
-                r[(0, 0)],
-                r[(1, 1)],
-                r[(2, 2)],
-                r[(0, 1)],
-                r[(0, 2)],
-                r[(1, 2)],
+                s(r[(0, 0)]),
+                s(r[(1, 1)]),
+                s(r[(2, 2)]),
+                s(r[(0, 1)]),
+                s(r[(0, 2)]),
+                s(r[(1, 2)]),
             ],
         }
     }
 
-    fn add(&mut self, o: &Self) {
-        self.m += o.m;
+    fn add<T: Real>(&mut self, o: &Self)
+    where
+        A: Num<T>,
+    {
+        self.m = self.m + o.m;
         for k in 0..3 {
-            self.h[k] += o.h[k];
+            self.h[k] = self.h[k] + o.h[k];
         }
         for k in 0..6 {
-            self.i[k] += o.i[k];
+            self.i[k] = self.i[k] + o.i[k];
         }
     }
 
@@ -133,7 +146,10 @@ impl<T: Real> Composite<T> {
     /// `Rz(θ)`, `Tx(a)` and `Rx(α)` in turn (origin shifts by the parallel-axis rule
     /// `I' = I + m(|t|²E − t tᵀ) + 2(t·h)E − t hᵀ − h tᵀ`, `h' = h + m t`; rotations
     /// `I' = R I Rᵀ`, `h' = R h` about a coordinate axis).
-    fn up(&mut self, dh: &DhLink<T>, (ct, st): (T, T), d: T) {
+    fn up<T: Real>(&mut self, dh: &DhLink<T>, (ct, st): (A, A), d: A)
+    where
+        A: Num<T>,
+    {
         // A shift along an axis and a rotation about the same axis commute, so each pair
         // is one step about that axis: Rz(θ) · Tz(d) (in-plane axes x, y), then
         // Rx(α) · Tx(a) (in-plane axes y, z)
@@ -141,14 +157,14 @@ impl<T: Real> Composite<T> {
         let [hx, hy, hz] = self.h;
         let [xx, yy, zz, xy, xz, yz] = self.i;
         let ([xx, yy, xy], [xz, yz], [hx, hy, hz]) =
-            axis_step(m, [xx, yy, xy], [xz, yz], [hx, hy, hz], (ct, st), d);
-        let ([yy, zz, yz], [xy, xz], [hy, hz, hx]) = axis_step(
+            axis_step::<T, A>(m, [xx, yy, xy], [xz, yz], [hx, hy, hz], (ct, st), d);
+        let ([yy, zz, yz], [xy, xz], [hy, hz, hx]) = axis_step::<T, A>(
             m,
             [yy, zz, yz],
             [xy, xz],
             [hy, hz, hx],
-            (dh.cos_alpha, dh.sin_alpha),
-            dh.a,
+            (A::splat(dh.cos_alpha), A::splat(dh.sin_alpha)),
+            A::splat(dh.a),
         );
         self.h = [hx, hy, hz];
         self.i = [xx, yy, zz, xy, xz, yz];
@@ -159,15 +175,15 @@ impl<T: Real> Composite<T> {
 /// the rotation by `(c, s)` about `w`, then the shift `t` along `w` (they commute). Takes
 /// and returns the in-plane block `[uu, vv, uv]`, the column `[uw, vw]` and `[h_u, h_v, h_w]`.
 #[inline(always)]
-fn axis_step<T: Real>(
-    m: T,
-    [uu, vv, uv]: [T; 3],
-    [uw, vw]: [T; 2],
-    [hu, hv, hw]: [T; 3],
-    (c, s): (T, T),
-    t: T,
-) -> ([T; 3], [T; 2], [T; 3]) {
-    let two = T::one() + T::one();
+fn axis_step<T: Real, A: Num<T>>(
+    m: A,
+    [uu, vv, uv]: [A; 3],
+    [uw, vw]: [A; 2],
+    [hu, hv, hw]: [A; 3],
+    (c, s): (A, A),
+    t: A,
+) -> ([A; 3], [A; 2], [A; 3]) {
+    let two = A::splat(T::one() + T::one());
     let (cc, ss, cs) = (c * c, s * s, c * s);
     // the shift's I += m t² + 2 t h_w on the in-plane diagonal (h_w: the rotation keeps it)
     let shift = m * t * t + two * t * hw;
@@ -191,9 +207,8 @@ pub(crate) fn crba_dh_unchecked<T: Real, S: Storage>(
     ws: &mut CrbaData<T, S>,
     q: &[T],
 ) {
-    use crate::storage::{JacobianBuf, VectorBuf};
+    use crate::storage::{JacobianBuf, MatrixBuf, VectorBuf};
     let joints = model.joints();
-    let n = joints.len();
     link_angles(
         joints,
         q,
@@ -201,29 +216,45 @@ pub(crate) fn crba_dh_unchecked<T: Real, S: Storage>(
         ws.dh_sin.as_mut_slice(),
         ws.dh_d.as_mut_slice(),
     );
-    let (cos, sin, dd) = (
+    let angles = (
         ws.dh_cos.as_slice(),
         ws.dh_sin.as_slice(),
         ws.dh_d.as_slice(),
     );
-    use crate::storage::MatrixBuf;
     let wrenches = ws.dh_wrench.as_mut_slice();
     // M through its storage: entry (r, c) at c · ld + r (one slice check per write)
     let (m, ld) = ws.mass_matrix.raw_mut();
+    crba_dh_steps(joints, angles, wrenches, (m, ld));
+}
+
+/// The passes of [`crba_dh_unchecked`] once the links' angles `(cos θ_k, sin θ_k, d_k)` are
+/// known, for one state (`A = T`) or four at once (`A` a
+/// [`Lanes4`](crate::spatial::lanes::Lanes4) of [`dynamics_batch`](super::dynamics_batch):
+/// the same operations lane by lane). `M(r, c)` goes to `m[c · ld + r]`, both triangles;
+/// `wrenches` (six numbers per link) is scratch.
+#[inline(always)]
+pub(crate) fn crba_dh_steps<T: Real, A: Num<T>>(
+    joints: &[crate::model::joint::Joint<T>],
+    (cos, sin, dd): (&[A], &[A], &[A]),
+    wrenches: &mut [A],
+    (m, ld): (&mut [A], usize),
+) {
+    let n = joints.len();
+    let z = A::splat(T::zero());
     // the composite chain: F_k = Ic_k S_k and M_kk, for k = n..1 (the serial part)
-    let mut ic = Composite::of(&joints[n - 1].dh.body);
+    let mut ic = Composite::<A>::of(&joints[n - 1].dh.body);
     for k in (0..n).rev() {
         let joint = &joints[k];
         let [hx, hy, _] = ic.h;
         let w = match joint.kind {
-            JointKind::Revolute => [-hy, hx, T::zero(), ic.i[4], ic.i[5], ic.i[2]],
-            JointKind::Prismatic => [T::zero(), T::zero(), ic.m, hy, -hx, T::zero()],
+            JointKind::Revolute => [-hy, hx, z, ic.i[4], ic.i[5], ic.i[2]],
+            JointKind::Prismatic => [z, z, ic.m, hy, -hx, z],
         };
-        m[k * ld + k] = project(joint.kind, &w) + joint.armature;
+        m[k * ld + k] = project(joint.kind, &w) + A::splat(joint.armature);
         wrenches[6 * k..6 * k + 6].copy_from_slice(&w);
         if k > 0 {
             ic.up(&joint.dh, (cos[k], sin[k]), dd[k]);
-            ic.add(&Composite::of(&joints[k - 1].dh.body));
+            ic.add::<T>(&Composite::of(&joints[k - 1].dh.body));
         }
     }
     // the columns carried one link down at a time, all columns of a level through the same
@@ -233,7 +264,7 @@ pub(crate) fn crba_dh_unchecked<T: Real, S: Storage>(
         let (dh, ct, st, d) = (&joints[j + 1].dh, cos[j + 1], sin[j + 1], dd[j + 1]);
         let kind = joints[j].kind;
         for c in j + 1..n {
-            let w: &mut [T; 6] = (&mut wrenches[6 * c..6 * c + 6])
+            let w: &mut [A; 6] = (&mut wrenches[6 * c..6 * c + 6])
                 .try_into()
                 .expect("six entries");
             wrench_up(w, dh, (ct, st), d);

@@ -1,9 +1,10 @@
-//! Inverse dynamics, nonlinear effects and gravity torques for a batch of states, four
-//! states at a time: what a batch of [`rnea`], [`nonlinear_effects`] or
-//! [`gravity_torques`] calls returns, bit for bit.
+//! Inverse dynamics, nonlinear effects, gravity torques and the mass matrix for a batch of
+//! states, four states at a time: what a batch of [`rnea`], [`nonlinear_effects`],
+//! [`gravity_torques`] or [`crba`] calls returns, bit for bit.
 //!
-//! The recursions in the links' DH frames ([`rnea`](super::rnea)'s module documentation)
-//! are written once for any arithmetic type ([`rnea_dh_steps`], [`gravity_dh_steps`]);
+//! The recursions in the links' DH frames ([`rnea`](super::rnea)'s and
+//! [`crba`](super::crba)'s module documentation) are written once for any arithmetic type
+//! ([`rnea_dh_steps`], [`gravity_dh_steps`], [`crba_dh_steps`]);
 //! here they run with each number a register of four lanes, one lane per state, as the
 //! kinematics batch does ([`kinematics_batch`](super::kinematics_batch)): the link angles
 //! by the same lane kernel, every other operation that of the one-state code in its order,
@@ -15,9 +16,10 @@ use crate::error::{check_vector, check_workspace, Error, Result};
 use crate::model::joint::Joint;
 use crate::model::Model;
 use crate::spatial::lanes::{run_widest, LaneKernel, Lanes4};
-use crate::storage::{Storage, VectorBuf};
+use crate::storage::{MatrixBuf, Storage, VectorBuf};
 use crate::workspace::Workspace;
 
+use super::crba::{crba, crba_dh_steps};
 use super::dh_steps::link_angles_lanes;
 use super::kinematics_batch::{GROUP, MAX_GROUP_JOINTS};
 use super::rnea::{gravity_dh_steps, gravity_torques, nonlinear_effects, rnea, rnea_dh_steps};
@@ -100,21 +102,70 @@ pub fn gravity_torques_batch<S: Storage>(
     batch(model, ws, Torques::Gravity, qs, taus)
 }
 
+/// The mass matrices `M(q)` of the states `qs` into `mass_matrices` (`dof × dof` numbers a
+/// state, row-major; `M` is symmetric, both triangles written): state `s`'s is exactly
+/// [`crba`]'s (errors as [`rnea_batch`]).
+///
+/// # Example
+/// ```
+/// use limbkin_core::{robots, Model, Workspace};
+/// use limbkin_core::algo::{crba::crba, dynamics_batch::mass_matrix_batch};
+/// let model: Model<f64> = robots::panda().unwrap();
+/// let mut ws = Workspace::new(&model);
+/// let qs: Vec<f64> = (0..35).map(|k| (k as f64 * 0.37).sin()).collect(); // five states
+/// let mut ms = vec![0.0; 5 * 49];
+/// mass_matrix_batch(&model, &mut ws, &qs, &mut ms).unwrap();
+/// let m = crba(&model, &mut ws, &qs[7..14]).unwrap();
+/// assert!((0..7).all(|r| (0..7).all(|c| ms[49 + 7 * r + c] == m[(r, c)])));
+/// ```
+pub fn mass_matrix_batch<S: Storage>(
+    model: &Model<f64, S>,
+    ws: &mut Workspace<f64, S>,
+    qs: &[f64],
+    mass_matrices: &mut [f64],
+) -> Result<()> {
+    batch(model, ws, Torques::MassMatrix, qs, mass_matrices)
+}
+
 /// Which torques, with the inputs beyond `q` they take (the states one after the other).
 #[derive(Clone, Copy)]
 enum Torques<'a> {
-    Rnea { qds: &'a [f64], qdds: &'a [f64] },
-    Nonlinear { qds: &'a [f64] },
+    Rnea {
+        qds: &'a [f64],
+        qdds: &'a [f64],
+    },
+    Nonlinear {
+        qds: &'a [f64],
+    },
     Gravity,
+    /// Not a torque: `M(q)`, `dof²` numbers a state.
+    MassMatrix,
 }
 
 impl<'a> Torques<'a> {
+    /// Which recursion the group kernel runs.
+    fn kernel(self) -> Kernel {
+        match self {
+            Torques::Rnea { .. } | Torques::Nonlinear { .. } => Kernel::Rnea,
+            Torques::Gravity => Kernel::Gravity,
+            Torques::MassMatrix => Kernel::Crba,
+        }
+    }
+
     /// The inputs beyond `q`, with their names: `(q̇, q̈)`.
     fn inputs(self) -> [Option<(&'static str, &'a [f64])>; 2] {
         match self {
             Torques::Rnea { qds, qdds } => [Some(("qd", qds)), Some(("qdd", qdds))],
             Torques::Nonlinear { qds } => [Some(("qd", qds)), None],
-            Torques::Gravity => [None, None],
+            Torques::Gravity | Torques::MassMatrix => [None, None],
+        }
+    }
+
+    /// Output numbers per state for `n` joints.
+    fn width(self, n: usize) -> usize {
+        match self {
+            Torques::MassMatrix => n * n,
+            _ => n,
         }
     }
 
@@ -128,10 +179,20 @@ impl<'a> Torques<'a> {
         tau: &mut [f64],
     ) -> Result<()> {
         let state = |x: &'a [f64]| &x[n * s..n * (s + 1)];
+        if let Torques::MassMatrix = self {
+            let (m, ld) = crba(model, ws, q)?.raw();
+            for (r, row) in tau.chunks_exact_mut(n).enumerate() {
+                for (c, x) in row.iter_mut().enumerate() {
+                    *x = m[c * ld + r];
+                }
+            }
+            return Ok(());
+        }
         let out = match self {
             Torques::Rnea { qds, qdds } => rnea(model, ws, q, state(qds), state(qdds), &[])?,
             Torques::Nonlinear { qds } => nonlinear_effects(model, ws, q, state(qds))?,
             Torques::Gravity => gravity_torques(model, ws, q)?,
+            Torques::MassMatrix => unreachable!("returned above"),
         };
         tau.copy_from_slice(out.as_slice());
         Ok(())
@@ -150,14 +211,19 @@ fn batch<S: Storage>(
     let n = model.dof();
     let states = qs.len().checked_div(n).unwrap_or(0);
     let inputs = torques.inputs();
-    let lengths = [("qs", qs.len()), ("taus", taus.len())]
+    let width = torques.width(n);
+    let output = match torques {
+        Torques::MassMatrix => "mass_matrices",
+        _ => "taus",
+    };
+    let lengths = [("qs", qs.len(), n), (output, taus.len(), width)]
         .into_iter()
-        .chain(inputs.iter().flatten().map(|&(name, x)| (name, x.len())));
-    for (argument, got) in lengths {
-        if got != states * n {
+        .chain(inputs.iter().flatten().map(|&(name, x)| (name, x.len(), n)));
+    for (argument, got, per_state) in lengths {
+        if got != states * per_state {
             return Err(Error::DimensionMismatch {
                 argument,
-                expected: states * n,
+                expected: states * per_state,
                 got,
             });
         }
@@ -188,14 +254,14 @@ fn batch<S: Storage>(
             q: &qs[span.clone()],
             qd,
             qdd,
-            gravity_only: matches!(torques, Torques::Gravity),
-            taus: &mut taus[span],
+            which: torques.kernel(),
+            taus: &mut taus[width * s..width * (s + GROUP)],
         });
         s += GROUP;
     }
     for s in s..states {
         let q = &qs[n * s..n * (s + 1)];
-        torques.single(model, ws, q, (s, n), &mut taus[n * s..n * (s + 1)])?;
+        torques.single(model, ws, q, (s, n), &mut taus[width * s..width * (s + 1)])?;
     }
     Ok(())
 }
@@ -209,9 +275,20 @@ struct Group<'a> {
     q: &'a [f64],
     qd: Option<&'a [f64]>,
     qdd: Option<&'a [f64]>,
-    /// [`gravity_dh_steps`] instead of [`rnea_dh_steps`] (as [`gravity_torques`] does).
-    gravity_only: bool,
+    which: Kernel,
+    /// The output rows: `n` numbers a state, `n²` for the mass matrix.
     taus: &'a mut [f64],
+}
+
+/// The recursion of a group, as the single call chooses it.
+#[derive(Clone, Copy, PartialEq, Debug)]
+enum Kernel {
+    /// [`rnea_dh_steps`] (`q̈ = 0` for the nonlinear effects).
+    Rnea,
+    /// [`gravity_dh_steps`], as [`gravity_torques`] runs.
+    Gravity,
+    /// [`crba_dh_steps`].
+    Crba,
 }
 
 impl LaneKernel for Group<'_> {
@@ -226,7 +303,19 @@ impl LaneKernel for Group<'_> {
         let mut tau = zeros;
         let mut scratch = [W::splat(0.0); 6 * MAX_GROUP_JOINTS];
         let scratch = &mut scratch[..6 * n];
-        if self.gravity_only {
+        if self.which == Kernel::Crba {
+            let mut m = [W::splat(0.0); MAX_GROUP_JOINTS * MAX_GROUP_JOINTS];
+            crba_dh_steps(joints, angles, scratch, (&mut m[..n * n], n));
+            // M(r, c) at c n + r (symmetric): state l's row r, column c
+            for (k, x) in m[..n * n].iter().enumerate() {
+                let (c, r) = (k / n, k % n);
+                for (l, x) in x.store().into_iter().enumerate() {
+                    self.taus[l * n * n + r * n + c] = x;
+                }
+            }
+            return;
+        }
+        if self.which == Kernel::Gravity {
             gravity_dh_steps(joints, self.g, angles, scratch, &mut tau[..n]);
         } else {
             let gather = |x: &[f64]| {
@@ -281,7 +370,7 @@ mod tests {
     }
 
     /// Each batch function against its single call on every state, batch sizes 0–9, with
-    /// armatures: bit for bit.
+    /// armatures: bit for bit (the mass matrices in both triangles).
     #[test]
     fn a_batch_gives_the_bits_of_the_single_calls() {
         let mut grouped = 0;
@@ -306,6 +395,7 @@ mod tests {
                 vec![0.0; n * count],
                 vec![0.0; n * count],
             ];
+            let mut want_m = vec![0.0; n * n * count];
             for s in 0..count {
                 let x = |v: &[f64]| v[n * s..n * (s + 1)].to_vec();
                 let rows = n * s..n * (s + 1);
@@ -321,7 +411,20 @@ mod tests {
                 );
                 want[2][rows]
                     .copy_from_slice(gravity_torques(&model, &mut ws, &x(&q)).unwrap().as_slice());
+                let mm = crba(&model, &mut ws, &x(&q)).unwrap();
+                for r in 0..n {
+                    for c in 0..n {
+                        want_m[n * n * s + n * r + c] = mm[(r, c)];
+                    }
+                }
             }
+            let mut got_m = vec![f64::NAN; n * n * count];
+            mass_matrix_batch(&model, &mut ws, &q, &mut got_m).unwrap();
+            assert!(
+                same_bits(&got_m, &want_m),
+                "{}: mass matrices",
+                model.name()
+            );
             let mut got = [
                 vec![f64::NAN; n * count],
                 vec![f64::NAN; n * count],
@@ -343,7 +446,7 @@ mod tests {
         assert!(grouped > 20, "the group path ran for only {grouped} models");
     }
 
-    /// Each register width on its own gives the same bits, for each of the three torques.
+    /// Each register width on its own gives the same bits, for each of the four kernels.
     #[test]
     fn every_register_width_gives_the_same_bits() {
         let model: Model<f64> = crate::robots::panda().unwrap();
@@ -358,26 +461,23 @@ mod tests {
             .base_frame
             .rotation
             .tr_mul(model.gravity());
-        for (qd, qdd, gravity_only) in [
-            (Some(&qd[..]), Some(&qdd[..]), false),
-            (Some(&qd[..]), None, false),
-            (None, None, true),
-        ] {
-            let mut want = vec![f64::NAN; n * GROUP];
-            batch(
-                &model,
-                &mut Workspace::new(&model),
-                match (qd, qdd) {
-                    (Some(qds), Some(qdds)) => Torques::Rnea { qds, qdds },
-                    (Some(qds), None) => Torques::Nonlinear { qds },
-                    _ => Torques::Gravity,
-                },
-                &q,
-                &mut want,
-            )
-            .unwrap();
+        let cases = [
+            Torques::Rnea {
+                qds: &qd,
+                qdds: &qdd,
+            },
+            Torques::Nonlinear { qds: &qd },
+            Torques::Gravity,
+            Torques::MassMatrix,
+        ];
+        for torques in cases {
+            let [qd, qdd] = torques.inputs().map(|x| x.map(|(_, x)| x));
+            let which = torques.kernel();
+            let width = torques.width(n);
+            let mut want = vec![f64::NAN; width * GROUP];
+            batch(&model, &mut Workspace::new(&model), torques, &q, &mut want).unwrap();
             let run = |kernel: &dyn Fn(Group<'_>)| {
-                let mut taus = vec![f64::NAN; n * GROUP];
+                let mut taus = vec![f64::NAN; width * GROUP];
                 kernel(Group {
                     joints: model.joints(),
                     g: [g.x, g.y, g.z],
@@ -385,10 +485,10 @@ mod tests {
                     q: &q,
                     qd,
                     qdd,
-                    gravity_only,
+                    which,
                     taus: &mut taus,
                 });
-                assert!(same_bits(&taus, &want), "{gravity_only} {}", qdd.is_some());
+                assert!(same_bits(&taus, &want), "{which:?} {}", qdd.is_some());
             };
             run(&|k| k.run::<lanes::Portable>());
             #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
@@ -446,6 +546,18 @@ mod tests {
                 got: 4 * n - 1
             }
         );
+        let mut ms = vec![7.0; 4 * n * n];
+        let err = mass_matrix_batch(&model, &mut ws, &q, &mut ms[1..]).unwrap_err();
+        let (expected, got) = (4 * n * n, 4 * n * n - 1);
+        assert_eq!(
+            err,
+            Error::DimensionMismatch {
+                argument: "mass_matrices",
+                expected,
+                got
+            }
+        );
+        assert!(ms.iter().all(|&m| m == 7.0));
         let err = gravity_torques_batch(&model, &mut ws, &q, &mut taus[1..]).unwrap_err();
         assert_eq!(
             err,
