@@ -399,6 +399,17 @@ def test_random_model_identities(spec: ru.RandomRobot, seed: int) -> None:
     Mnorm = np.abs(M).max(axis=(1, 2))
     h, g = robot.nonlinear_effects(Q, QD), robot.gravity_torques(Q)
 
+    # the batches (four states at a time where the model has DH frames) are bit for bit
+    # the single calls; 101 states: full groups and a remainder
+    Qf, QDf, QDDf = (np.concatenate([x, x[:1]]) for x in (Q, QD, QDD))
+    for name, batch_call, single_call in (
+        ("rnea", lambda: robot.rnea(Qf, QDf, QDDf), lambda i: robot.rnea(Qf[i], QDf[i], QDDf[i])),
+        ("nonlinear_effects", lambda: robot.nonlinear_effects(Qf, QDf), lambda i: robot.nonlinear_effects(Qf[i], QDf[i])),
+        ("gravity_torques", lambda: robot.gravity_torques(Qf), lambda i: robot.gravity_torques(Qf[i])),
+        ("mass_matrix", lambda: robot.mass_matrix(Qf), lambda i: robot.mass_matrix(Qf[i])),
+    ):
+        np.testing.assert_array_equal(batch_call(), np.stack([single_call(i) for i in range(len(Qf))]),
+                                      err_msg=f"{name}: batch against single calls")
     # rnea(q, qd, aba(q, qd, tau)) == tau
     qdd = robot.aba(Q, QD, TAU)
     scale = np.maximum.reduce([np.ones(n), np.abs(TAU).max(1), np.abs(h).max(1),
