@@ -4,7 +4,7 @@
 //!
 //! The recursions in the links' DH frames ([`rnea`](super::rnea)'s and
 //! [`crba`](super::crba)'s module documentation) are written once for any arithmetic type
-//! ([`rnea_dh_steps`], [`gravity_dh_steps`], [`crba_dh_steps`]);
+//! (`rnea_dh_steps`, `gravity_dh_steps`, `crba_dh_steps`);
 //! here they run with each number a register of four lanes, one lane per state, as the
 //! kinematics batch does ([`kinematics_batch`](super::kinematics_batch)): the link angles
 //! by the same lane kernel, every other operation that of the one-state code in its order,
