@@ -8,7 +8,7 @@
 //! here they run with each number a register of four lanes, one lane per state, as the
 //! kinematics batch does ([`kinematics_batch`](super::kinematics_batch)): the link angles
 //! by the same lane kernel, every other operation that of the one-state code in its order,
-//! so each state's torques are those of the single call on that state alone. On a model
+//! so each state's result is that of the single call on that state alone. On a model
 //! without DH frames, with more than [`MAX_GROUP_JOINTS`] joints, and for the states after
 //! the last full group, the single calls run state by state.
 
@@ -51,7 +51,7 @@ pub fn rnea_batch<S: Storage>(
     qdds: &[f64],
     taus: &mut [f64],
 ) -> Result<()> {
-    batch(model, ws, Torques::Rnea { qds, qdds }, qs, taus)
+    batch(model, ws, Quantity::Rnea { qds, qdds }, qs, taus)
 }
 
 /// `h(q, q̇) = C(q, q̇) q̇ + g(q)` of the states `qs`, `qds` into `taus`: state `s`'s is
@@ -76,7 +76,7 @@ pub fn nonlinear_effects_batch<S: Storage>(
     qds: &[f64],
     taus: &mut [f64],
 ) -> Result<()> {
-    batch(model, ws, Torques::Nonlinear { qds }, qs, taus)
+    batch(model, ws, Quantity::Nonlinear { qds }, qs, taus)
 }
 
 /// `g(q)` of the states `qs` into `taus`: state `s`'s is exactly [`gravity_torques`]'s
@@ -99,7 +99,7 @@ pub fn gravity_torques_batch<S: Storage>(
     qs: &[f64],
     taus: &mut [f64],
 ) -> Result<()> {
-    batch(model, ws, Torques::Gravity, qs, taus)
+    batch(model, ws, Quantity::Gravity, qs, taus)
 }
 
 /// The mass matrices `M(q)` of the states `qs` into `mass_matrices` (`dof × dof` numbers a
@@ -124,12 +124,13 @@ pub fn mass_matrix_batch<S: Storage>(
     qs: &[f64],
     mass_matrices: &mut [f64],
 ) -> Result<()> {
-    batch(model, ws, Torques::MassMatrix, qs, mass_matrices)
+    batch(model, ws, Quantity::MassMatrix, qs, mass_matrices)
 }
 
-/// Which torques, with the inputs beyond `q` they take (the states one after the other).
+/// What a batch computes, with the inputs beyond `q` it takes (the states one after the
+/// other).
 #[derive(Clone, Copy)]
-enum Torques<'a> {
+enum Quantity<'a> {
     Rnea {
         qds: &'a [f64],
         qdds: &'a [f64],
@@ -138,38 +139,38 @@ enum Torques<'a> {
         qds: &'a [f64],
     },
     Gravity,
-    /// Not a torque: `M(q)`, `dof²` numbers a state.
+    /// `M(q)`, `dof²` numbers a state (the others: `dof` torques).
     MassMatrix,
 }
 
-impl<'a> Torques<'a> {
+impl<'a> Quantity<'a> {
     /// Which recursion the group kernel runs.
     fn kernel(self) -> Kernel {
         match self {
-            Torques::Rnea { .. } | Torques::Nonlinear { .. } => Kernel::Rnea,
-            Torques::Gravity => Kernel::Gravity,
-            Torques::MassMatrix => Kernel::Crba,
+            Quantity::Rnea { .. } | Quantity::Nonlinear { .. } => Kernel::Rnea,
+            Quantity::Gravity => Kernel::Gravity,
+            Quantity::MassMatrix => Kernel::Crba,
         }
     }
 
     /// The inputs beyond `q`, with their names: `(q̇, q̈)`.
     fn inputs(self) -> [Option<(&'static str, &'a [f64])>; 2] {
         match self {
-            Torques::Rnea { qds, qdds } => [Some(("qd", qds)), Some(("qdd", qdds))],
-            Torques::Nonlinear { qds } => [Some(("qd", qds)), None],
-            Torques::Gravity | Torques::MassMatrix => [None, None],
+            Quantity::Rnea { qds, qdds } => [Some(("qd", qds)), Some(("qdd", qdds))],
+            Quantity::Nonlinear { qds } => [Some(("qd", qds)), None],
+            Quantity::Gravity | Quantity::MassMatrix => [None, None],
         }
     }
 
     /// Output numbers per state for `n` joints.
     fn width(self, n: usize) -> usize {
         match self {
-            Torques::MassMatrix => n * n,
+            Quantity::MassMatrix => n * n,
             _ => n,
         }
     }
 
-    /// The single call on state `s` (`n` numbers a state), into `tau`.
+    /// The single call on state `s` (`n` numbers a state), into `tau` (its output row).
     fn single<S: Storage>(
         self,
         model: &Model<f64, S>,
@@ -179,7 +180,7 @@ impl<'a> Torques<'a> {
         tau: &mut [f64],
     ) -> Result<()> {
         let state = |x: &'a [f64]| &x[n * s..n * (s + 1)];
-        if let Torques::MassMatrix = self {
+        if let Quantity::MassMatrix = self {
             let (m, ld) = crba(model, ws, q)?.raw();
             for (r, row) in tau.chunks_exact_mut(n).enumerate() {
                 for (c, x) in row.iter_mut().enumerate() {
@@ -189,34 +190,34 @@ impl<'a> Torques<'a> {
             return Ok(());
         }
         let out = match self {
-            Torques::Rnea { qds, qdds } => rnea(model, ws, q, state(qds), state(qdds), &[])?,
-            Torques::Nonlinear { qds } => nonlinear_effects(model, ws, q, state(qds))?,
-            Torques::Gravity => gravity_torques(model, ws, q)?,
-            Torques::MassMatrix => unreachable!("returned above"),
+            Quantity::Rnea { qds, qdds } => rnea(model, ws, q, state(qds), state(qdds), &[])?,
+            Quantity::Nonlinear { qds } => nonlinear_effects(model, ws, q, state(qds))?,
+            Quantity::Gravity => gravity_torques(model, ws, q)?,
+            Quantity::MassMatrix => unreachable!("returned above"),
         };
         tau.copy_from_slice(out.as_slice());
         Ok(())
     }
 }
 
-/// The three batch functions.
+/// The four batch functions.
 fn batch<S: Storage>(
     model: &Model<f64, S>,
     ws: &mut Workspace<f64, S>,
-    torques: Torques<'_>,
+    quantity: Quantity<'_>,
     qs: &[f64],
-    taus: &mut [f64],
+    out: &mut [f64],
 ) -> Result<()> {
     check_workspace(model, ws)?;
     let n = model.dof();
     let states = qs.len().checked_div(n).unwrap_or(0);
-    let inputs = torques.inputs();
-    let width = torques.width(n);
-    let output = match torques {
-        Torques::MassMatrix => "mass_matrices",
+    let inputs = quantity.inputs();
+    let width = quantity.width(n);
+    let output = match quantity {
+        Quantity::MassMatrix => "mass_matrices",
         _ => "taus",
     };
-    let lengths = [("qs", qs.len(), n), (output, taus.len(), width)]
+    let lengths = [("qs", qs.len(), n), (output, out.len(), width)]
         .into_iter()
         .chain(inputs.iter().flatten().map(|&(name, x)| (name, x.len(), n)));
     for (argument, got, per_state) in lengths {
@@ -254,19 +255,20 @@ fn batch<S: Storage>(
             q: &qs[span.clone()],
             qd,
             qdd,
-            which: torques.kernel(),
-            taus: &mut taus[width * s..width * (s + GROUP)],
+            which: quantity.kernel(),
+            taus: &mut out[width * s..width * (s + GROUP)],
         });
         s += GROUP;
     }
     for s in s..states {
         let q = &qs[n * s..n * (s + 1)];
-        torques.single(model, ws, q, (s, n), &mut taus[width * s..width * (s + 1)])?;
+        quantity.single(model, ws, q, (s, n), &mut out[width * s..width * (s + 1)])?;
     }
     Ok(())
 }
 
-/// One group's work: the torques of [`GROUP`] finite states (`n` numbers each) into `taus`.
+/// One group's work: the torques or mass matrices of [`GROUP`] finite states (`n` numbers
+/// each) into `taus`.
 struct Group<'a> {
     joints: &'a [Joint<f64>],
     /// Gravity in `F_0`'s axes.
@@ -462,13 +464,13 @@ mod tests {
             .rotation
             .tr_mul(model.gravity());
         let cases = [
-            Torques::Rnea {
+            Quantity::Rnea {
                 qds: &qd,
                 qdds: &qdd,
             },
-            Torques::Nonlinear { qds: &qd },
-            Torques::Gravity,
-            Torques::MassMatrix,
+            Quantity::Nonlinear { qds: &qd },
+            Quantity::Gravity,
+            Quantity::MassMatrix,
         ];
         for torques in cases {
             let [qd, qdd] = torques.inputs().map(|x| x.map(|(_, x)| x));

@@ -1,28 +1,28 @@
 //! Forward kinematics and the Jacobian of one frame for a batch of states, written
-//! row-major (numpy's layout): what a batch of `fk_jacobian` calls returns, several states
-//! at a time.
+//! row-major (numpy's layout): what a batch of `fk`, `jacobian` or `fk_jacobian` calls
+//! returns, several states at a time.
 //!
 //! For one state, the chain of DH poses `F_k = F_{k-1} · Rx(α_k) Tx(a_k) Rz(θ_k) Tz(d_k)`
 //! is a sequence of dependent steps: each waits on the one before, and the processor's
 //! arithmetic units stay mostly idle ([`frame_jacobian_row_major`] on one state). Here
-//! [`GROUP`] states walk the chain together, each number of the scalar code becoming a
-//! register of `GROUP` lanes (`[f64; GROUP]`, one lane per state). Every lane runs the
-//! scalar code's operations in its order — the same sines and cosines (the lane kernel of
-//! [`sin_cos_slice`](crate::spatial::sincos::sin_cos_slice)), the same column turns, the
+//! [`GROUP`] states walk the chain together, each number of the one-state code becoming a
+//! register of `GROUP` lanes, one lane per state (`spatial::lanes`). Every lane runs the
+//! one-state code's operations in its order — the same sines and cosines (the lane kernel
+//! of [`sin_cos_slice`](crate::spatial::sincos::sin_cos_slice)), the same column turns, the
 //! same sums in the pose's composition, `(o_k − o_n) × z_k` for a revolute joint's linear
 //! row — so each state's pose and Jacobian are **bit for bit** those of
-//! [`frame_jacobian_row_major`] on that state alone (tested for every frame and
-//! reference), whichever lanes it shares.
+//! [`frame_jacobian_row_major`] (and [`frame_placement`]) on that state alone (tested for
+//! every frame and reference), whichever lanes it shares.
 //!
-//! The group path serves the lecture's geometric Jacobian `J_k = [z_k × (o_n − o_k); z_k]`
-//! (revolute), `[z_k; 0]` (prismatic) — [`Reference::LocalWorldAligned`] on a model with
-//! DH frames, up to [`MAX_GROUP_JOINTS`] joints moving the frame; any other call, and the
-//! states left over after the last full group, run [`frame_jacobian_row_major`] state by
-//! state.
+//! The group path serves the poses, and the lecture's geometric Jacobian
+//! `J_k = [z_k × (o_n − o_k); z_k]` (revolute), `[z_k; 0]` (prismatic) —
+//! [`Reference::LocalWorldAligned`] — on a model with DH frames, up to
+//! [`MAX_GROUP_JOINTS`] joints moving the frame; any other call, and the states left over
+//! after the last full group, run the single-state functions state by state.
 //!
 //! On x86-64 with `std`, the groups run in a copy compiled for AVX2 when the processor has
-//! it (checked once per call; four lanes are one register there, two with the SSE2
-//! baseline). Rust never fuses `a·b + c` into one rounding, so both copies give the same
+//! it (detected at run time: four lanes are one register there, two with the SSE2
+//! baseline). Rust never fuses `a·b + c` into one rounding, so every copy gives the same
 //! bits.
 
 use crate::error::{check_vector, check_workspace, Error, Result};
