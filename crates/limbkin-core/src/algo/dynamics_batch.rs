@@ -180,22 +180,22 @@ impl<'a> Quantity<'a> {
         tau: &mut [f64],
     ) -> Result<()> {
         let state = |x: &'a [f64]| &x[n * s..n * (s + 1)];
-        if let Quantity::MassMatrix = self {
-            let (m, ld) = crba(model, ws, q)?.raw();
-            for (r, row) in tau.chunks_exact_mut(n).enumerate() {
-                for (c, x) in row.iter_mut().enumerate() {
-                    *x = m[c * ld + r];
-                }
-            }
-            return Ok(());
-        }
-        let out = match self {
+        let torques = match self {
             Quantity::Rnea { qds, qdds } => rnea(model, ws, q, state(qds), state(qdds), &[])?,
             Quantity::Nonlinear { qds } => nonlinear_effects(model, ws, q, state(qds))?,
             Quantity::Gravity => gravity_torques(model, ws, q)?,
-            Quantity::MassMatrix => unreachable!("returned above"),
+            Quantity::MassMatrix => {
+                // M(r, c) at c · ld + r in the workspace, row-major out
+                let (m, ld) = crba(model, ws, q)?.raw();
+                for (r, row) in tau.chunks_exact_mut(n).enumerate() {
+                    for (c, x) in row.iter_mut().enumerate() {
+                        *x = m[c * ld + r];
+                    }
+                }
+                return Ok(());
+            }
         };
-        tau.copy_from_slice(out.as_slice());
+        tau.copy_from_slice(torques.as_slice());
         Ok(())
     }
 }
